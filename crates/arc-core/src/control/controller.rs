@@ -1,0 +1,68 @@
+//! The interface between a hybrid simulator and any joint-torque controller.
+//!
+//! A controller maps (t, q, q̇, reference, internal state x_ctrl) to the torque u and to
+//! ẋ_ctrl; the simulator integrates x_ctrl together with the plant (continuous-time control,
+//! as in the paper) or holds u between samples (sampled-data control). At the start of every
+//! step (t = 0 and each impact) the simulator calls [`Controller::reset_at_step_start`], which
+//! is where the ARC law applies the corrected eq. (13) (MODEL.md §4.1: ξ(T_k⁺) = 0).
+
+use crate::control::ControlError;
+
+/// The reference a controller tracks at one instant, each slice of length n.
+#[derive(Clone, Copy, Debug)]
+pub struct ReferenceSample<'a> {
+    /// Desired joint positions q_d (rad).
+    pub q: &'a [f64],
+    /// Desired joint velocities q̇_d (rad/s).
+    pub qd: &'a [f64],
+    /// Desired joint accelerations q̈_d (rad/s²).
+    pub qdd: &'a [f64],
+}
+
+/// A joint-torque controller with an optional continuous internal state.
+pub trait Controller: Send {
+    /// Short name used in reports (e.g. "ARC", "IO-PD").
+    fn name(&self) -> &str;
+
+    /// Number of joints n.
+    fn ndof(&self) -> usize;
+
+    /// Length of the internal state x_ctrl integrated with the plant (0 for a static law).
+    fn state_len(&self) -> usize;
+
+    /// Writes the internal state at t = 0 (before the first step-start reset).
+    fn initial_state(&self, state: &mut [f64]);
+
+    /// Computes the torque u (n) and the internal-state derivative ẋ_ctrl (`state_len()`).
+    ///
+    /// # Errors
+    /// A [`ControlError`] when the model evaluation fails (non-finite state, wrong sizes).
+    #[allow(clippy::too_many_arguments, reason = "the controller's full input, named")]
+    fn torque(
+        &mut self,
+        t: f64,
+        q: &[f64],
+        qd: &[f64],
+        reference: &ReferenceSample<'_>,
+        state: &[f64],
+        u: &mut [f64],
+        state_dot: &mut [f64],
+    ) -> Result<(), ControlError>;
+
+    /// Resets the internal state at the start of a step (t = 0 and every impact).
+    ///
+    /// # Errors
+    /// A [`ControlError`] when the reset cannot be computed.
+    fn reset_at_step_start(
+        &mut self,
+        t: f64,
+        q: &[f64],
+        qd: &[f64],
+        reference: &ReferenceSample<'_>,
+        state: &mut [f64],
+    ) -> Result<(), ControlError>;
+
+    /// Writes the parameter estimate used for planning (β̂_π) into `out` and returns true, or
+    /// returns false when the controller holds no estimate of its own.
+    fn parameter_estimate(&self, state: &[f64], out: &mut [f64]) -> bool;
+}

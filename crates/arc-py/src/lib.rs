@@ -1,0 +1,1 @@
+//! arcbiped native bindings (built by maturin).
