@@ -93,7 +93,11 @@ pub fn check_finite(what: &'static str, values: &[f64]) -> Result<(), DynamicsEr
 ///
 /// # Errors
 /// As [`check_len`] and [`check_finite`].
-pub fn check_vector(what: &'static str, values: &[f64], expected: usize) -> Result<(), DynamicsError> {
+pub fn check_vector(
+    what: &'static str,
+    values: &[f64],
+    expected: usize,
+) -> Result<(), DynamicsError> {
     check_len(what, values, expected)?;
     check_finite(what, values)
 }

@@ -8,9 +8,18 @@
 //! the Coriolis matrix, so every quantity uses the same Christoffel-consistent C with Ṁ − 2C
 //! skew-symmetric. Conventions: `docs/conventions.md` at the repository root.
 
+pub mod algorithms;
 pub mod control;
 pub mod error;
+pub mod grouping;
+pub mod linalg;
 pub mod linear_in_parameters;
+pub mod model;
+pub mod spatial;
+pub mod workspace;
 
 pub use error::DynamicsError;
+pub use grouping::ParameterGrouping;
 pub use linear_in_parameters::LinearInParameters;
+pub use model::{Joint, JointAxis, JointKind, Model, ModelBuilder};
+pub use workspace::Workspace;

@@ -37,7 +37,10 @@ pub trait Controller: Send {
     ///
     /// # Errors
     /// A [`ControlError`] when the model evaluation fails (non-finite state, wrong sizes).
-    #[allow(clippy::too_many_arguments, reason = "the controller's full input, named")]
+    #[allow(
+        clippy::too_many_arguments,
+        reason = "the controller's full input, named"
+    )]
     fn torque(
         &mut self,
         t: f64,

@@ -1,0 +1,28 @@
+//! The recursive algorithms on a [`crate::Model`] with a [`crate::Workspace`]. Each public
+//! function validates its inputs (lengths, finiteness), overwrites its output, and has an
+//! allocating convenience twin where that is useful.
+
+mod coriolis;
+mod energy;
+mod forward_dynamics;
+mod kinematics;
+mod mass_matrix;
+mod points;
+mod recursion;
+mod regressor;
+mod rnea;
+mod slotine_li;
+mod validate;
+
+pub use coriolis::coriolis_matrix_into;
+pub use energy::{kinetic_energy, potential_energy};
+pub use forward_dynamics::forward_dynamics_into;
+pub use kinematics::update_kinematics;
+pub use mass_matrix::mass_matrix_into;
+pub use points::{
+    body_angular_velocity_world, body_rotation_world, point_jacobian_into, point_position,
+    point_velocity,
+};
+pub use regressor::{full_regressor_into, grouped_regressor_into};
+pub use rnea::{gravity_into, rnea, rnea_into};
+pub use slotine_li::slotine_li_into;
