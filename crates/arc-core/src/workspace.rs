@@ -30,12 +30,13 @@ pub struct Workspace {
     // composite-inertia pass (mass matrix)
     /// Ic[i]: composite inertia of the subtree rooted at i, body coordinates.
     pub(crate) ic: Vec<Inertia>,
+    /// Membership of the subtree of the current column's body (Coriolis matrix pass).
+    pub(crate) in_subtree: Vec<bool>,
     // regressor pass
     /// Column forces, body-major: `f_cols[i * ncols + c]` (resized on first use only).
     pub(crate) f_cols: Vec<Force>,
     // solver scratch (n and n × n)
     pub(crate) bias: DVector<f64>,
-    pub(crate) rate: DVector<f64>,
     pub(crate) zeros: DVector<f64>,
     pub(crate) mass: DMatrix<f64>,
 }
@@ -54,9 +55,9 @@ impl Workspace {
             a: vec![Motion::zero(); nb],
             f: vec![Force::zero(); nb],
             ic: vec![Inertia::zero(); nb],
+            in_subtree: vec![false; nb],
             f_cols: Vec::new(),
             bias: DVector::zeros(nb),
-            rate: DVector::zeros(nb),
             zeros: DVector::zeros(nb),
             mass: DMatrix::zeros(nb, nb),
         }

@@ -5,6 +5,7 @@ mod biped;
 pub mod model;
 mod params;
 mod side;
+pub mod timing;
 mod urdf;
 
 pub use biped::{Biped, NDOF, NPARAMS};

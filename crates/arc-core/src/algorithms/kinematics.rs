@@ -22,7 +22,8 @@ pub fn update_kinematics(
 /// X_up only, without input checks (callers have validated q): all the dynamics needs.
 pub(crate) fn kinematics_unchecked(model: &Model, ws: &mut Workspace, q: &[f64]) {
     for i in 0..model.nbodies() {
-        ws.x_up[i] = model.joints[i].transform(q[i]) * model.x_tree[i];
+        ws.x_up[i] =
+            model.joints[i].transform_after(q[i], &model.x_tree[i], model.tree_is_translation[i]);
     }
 }
 

@@ -33,6 +33,7 @@ impl ModelBuilder {
                 x_tree: Vec::new(),
                 inertias: Vec::new(),
                 gravity: Vector3::new(0.0, 0.0, -STANDARD_GRAVITY),
+                tree_is_translation: Vec::new(),
             },
         }
     }
@@ -108,6 +109,6 @@ impl ModelBuilder {
                 });
             }
         }
-        Ok(m)
+        Ok(m.with_derived_flags())
     }
 }

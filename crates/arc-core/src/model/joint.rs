@@ -100,8 +100,9 @@ impl JointAxis {
     }
 
     /// Coordinate transform E = R(a, θ)ᵀ into the frame rotated by θ about the axis.
+    #[must_use]
     #[inline]
-    fn rotation(&self, theta: f64) -> Matrix3<f64> {
+    pub fn rotation(&self, theta: f64) -> Matrix3<f64> {
         match *self {
             JointAxis::Coordinate { index, sign } => {
                 let t = sign * theta;
@@ -167,6 +168,36 @@ impl Joint {
         match self.kind {
             JointKind::Revolute => Transform::rotation(self.axis.rotation(q)),
             JointKind::Prismatic => Transform::translation(self.axis.vector() * q),
+        }
+    }
+
+    /// X_up = X_J(q) · X_tree without the full product: a revolute joint keeps the tree
+    /// translation and composes rotations (skipped when the tree transform has none); a
+    /// prismatic joint keeps the tree rotation and shifts the origin by Eᵀ a q.
+    #[must_use]
+    #[inline]
+    pub fn transform_after(
+        &self,
+        q: f64,
+        x_tree: &Transform,
+        tree_is_translation: bool,
+    ) -> Transform {
+        match self.kind {
+            JointKind::Revolute => {
+                let e = self.axis.rotation(q);
+                Transform {
+                    rot: if tree_is_translation {
+                        e
+                    } else {
+                        e * x_tree.rot
+                    },
+                    trans: x_tree.trans,
+                }
+            }
+            JointKind::Prismatic => Transform {
+                rot: x_tree.rot,
+                trans: x_tree.trans + x_tree.rot.tr_mul(&(self.axis.vector() * q)),
+            },
         }
     }
 

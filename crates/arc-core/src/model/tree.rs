@@ -17,6 +17,9 @@ pub struct Model {
     pub(crate) x_tree: Vec<Transform>,
     pub(crate) inertias: Vec<Inertia>,
     pub(crate) gravity: Vector3<f64>,
+    /// Whether x_tree[i] is a pure translation (identity rotation): X_up then needs no 3×3
+    /// product. Derived from `x_tree` by [`Model::with_derived_flags`].
+    pub(crate) tree_is_translation: Vec<bool>,
 }
 
 impl Model {
@@ -138,6 +141,18 @@ impl Model {
             x_tree,
             inertias,
             gravity: self.gravity,
+            tree_is_translation: Vec::new(),
         }
+        .with_derived_flags()
+    }
+
+    /// Recomputes the fields derived from the tree transforms.
+    pub(crate) fn with_derived_flags(mut self) -> Model {
+        self.tree_is_translation = self
+            .x_tree
+            .iter()
+            .map(|x| x.rot == nalgebra::Matrix3::identity())
+            .collect();
+        self
     }
 }
