@@ -1,6 +1,7 @@
 //! biped-dyn: the paper's 9-DOF fully actuated 3-D biped (Design C of MODEL.md §1.3, parameters
 //! of §1.4) and its hybrid walking simulation. Conventions: `docs/conventions.md`.
 
+pub mod batch;
 mod biped;
 pub mod model;
 mod params;
