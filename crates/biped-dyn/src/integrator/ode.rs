@@ -1,0 +1,79 @@
+//! The ODE system interface ẋ = f(t, x) used by every integrator in this module.
+
+use std::convert::Infallible;
+
+use super::{Failure, Stats};
+
+/// An ODE system ẋ = f(t, x) of fixed dimension n.
+///
+/// The right-hand side may fail (a model error in the closed loop, e.g. a singular mass
+/// matrix); the failure is reported through the associated [`OdeSystem::Error`] type and ends
+/// the integration with [`Failure::Rhs`], carrying the time and the last accepted state.
+/// Systems that cannot fail use [`std::convert::Infallible`].
+pub trait OdeSystem {
+    /// The model's error type.
+    type Error: std::error::Error + Send + Sync + 'static;
+
+    /// The state dimension n. Must stay constant during an integration.
+    fn dim(&self) -> usize;
+
+    /// Evaluate dx = f(t, x). `x` and `dx` both have length [`OdeSystem::dim`]; `dx` is
+    /// overwritten completely (its content on entry is unspecified).
+    ///
+    /// # Errors
+    /// A model failure at (t, x).
+    fn rhs(&mut self, t: f64, x: &[f64], dx: &mut [f64]) -> Result<(), Self::Error>;
+}
+
+impl<S: OdeSystem + ?Sized> OdeSystem for &mut S {
+    type Error = S::Error;
+    fn dim(&self) -> usize {
+        (**self).dim()
+    }
+    fn rhs(&mut self, t: f64, x: &[f64], dx: &mut [f64]) -> Result<(), Self::Error> {
+        (**self).rhs(t, x, dx)
+    }
+}
+
+/// An infallible system built from a closure `f(t, x, dx)` (tests, examples, small models).
+#[derive(Debug, Clone)]
+pub struct FnOde<F> {
+    dim: usize,
+    f: F,
+}
+
+impl<F: FnMut(f64, &[f64], &mut [f64])> FnOde<F> {
+    /// A system of dimension `dim` with right-hand side `f(t, x, dx)` (overwrite `dx`).
+    pub fn new(dim: usize, f: F) -> Self {
+        Self { dim, f }
+    }
+}
+
+impl<F: FnMut(f64, &[f64], &mut [f64])> OdeSystem for FnOde<F> {
+    type Error = Infallible;
+    fn dim(&self) -> usize {
+        self.dim
+    }
+    fn rhs(&mut self, t: f64, x: &[f64], dx: &mut [f64]) -> Result<(), Infallible> {
+        (self.f)(t, x, dx);
+        Ok(())
+    }
+}
+
+/// Evaluate the right-hand side, count the evaluation and check that the derivative is finite.
+pub(crate) fn eval_rhs<S: OdeSystem>(
+    sys: &mut S,
+    t: f64,
+    x: &[f64],
+    dx: &mut [f64],
+    stats: &mut Stats,
+) -> Result<(), Failure<S::Error>> {
+    stats.rhs_evals += 1;
+    sys.rhs(t, x, dx)
+        .map_err(|source| Failure::Rhs { t_eval: t, source })?;
+    if dx.iter().all(|v| v.is_finite()) {
+        Ok(())
+    } else {
+        Err(Failure::NonFiniteDerivative { t_eval: t })
+    }
+}
