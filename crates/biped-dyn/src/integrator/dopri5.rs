@@ -479,7 +479,7 @@ impl Dopri5 {
                 got: sys.dim(),
             });
         }
-        if !(t_bound > self.t) {
+        if t_bound.is_nan() || t_bound <= self.t {
             return Err(Failure::BoundNotAhead { t_bound });
         }
         let n = self.n;

@@ -35,6 +35,16 @@ impl<S: OdeSystem + ?Sized> OdeSystem for &mut S {
     }
 }
 
+impl<S: OdeSystem + ?Sized> OdeSystem for Box<S> {
+    type Error = S::Error;
+    fn dim(&self) -> usize {
+        (**self).dim()
+    }
+    fn rhs(&mut self, t: f64, x: &[f64], dx: &mut [f64]) -> Result<(), Self::Error> {
+        (**self).rhs(t, x, dx)
+    }
+}
+
 /// An infallible system built from a closure `f(t, x, dx)` (tests, examples, small models).
 #[derive(Debug, Clone)]
 pub struct FnOde<F> {
