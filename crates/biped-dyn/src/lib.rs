@@ -1,8 +1,14 @@
 //! biped-dyn: the paper's 9-DOF fully actuated 3-D biped (Design C of MODEL.md §1.3, parameters
 //! of §1.4) and its hybrid walking simulation. Conventions: `docs/conventions.md`.
+//!
+//! - [`Biped`]: dynamics of one stance side (M, C, G, regressor, swing foot), [`batch`] for N
+//!   states in parallel, [`to_urdf`] for other tools.
+//! - [`integrator`]: ODE integrators (RK4, DOPRI5 with dense output), event location and the
+//!   `integrate_until` driver that runs the closed loop's continuous phases.
 
 pub mod batch;
 mod biped;
+pub mod integrator;
 pub mod model;
 mod params;
 mod side;
