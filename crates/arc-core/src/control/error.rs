@@ -8,7 +8,8 @@ use crate::DynamicsError;
 #[non_exhaustive]
 #[derive(Debug, Clone, PartialEq, Error)]
 pub enum ControlError {
-    /// The model evaluation inside the law failed.
+    /// The model evaluation inside the law failed, or an input slice had the wrong length or a
+    /// non-finite entry (reported with the dynamics layer's `DimensionMismatch` / `NonFinite`).
     #[error(transparent)]
     Dynamics(#[from] DynamicsError),
     /// A gain or bound violates its requirement (e.g. K_ξ not positive definite).
@@ -19,4 +20,31 @@ pub enum ControlError {
         /// Why it is rejected, with the offending value.
         reason: String,
     },
+    /// A setting of a disturbance, noise or saturation model is out of range (e.g. a
+    /// non-positive period or a negative torque limit).
+    #[error("invalid setting {what}: {reason}")]
+    InvalidSetting {
+        /// Which setting.
+        what: &'static str,
+        /// Why it is rejected, with the offending value.
+        reason: String,
+    },
+}
+
+impl ControlError {
+    /// Shorthand for [`ControlError::InvalidGain`].
+    pub(crate) fn gain(what: &'static str, reason: impl Into<String>) -> Self {
+        Self::InvalidGain {
+            what,
+            reason: reason.into(),
+        }
+    }
+
+    /// Shorthand for [`ControlError::InvalidSetting`].
+    pub(crate) fn setting(what: &'static str, reason: impl Into<String>) -> Self {
+        Self::InvalidSetting {
+            what,
+            reason: reason.into(),
+        }
+    }
 }

@@ -1,0 +1,440 @@
+//! The dynamic compensator of the ARC law (MODEL.md §4.1; its equation is missing from the
+//! paper text, MODEL.md §6.3 erratum 16, and is reconstructed from the z-dynamics):
+//!
+//! ẋ_c = A_c x_c + B_c e,  y_c = C_c x_c + D_c e,
+//! q̇_r = q̇_d − y_c,  q̈_r = q̈_d − C_c (A_c x_c + B_c e) − D_c ė,
+//! ξ = ė + y_c = q̇ − q̇_r,
+//!
+//! with e = q − q_d. The error system z = [x_c; e] obeys ż = A_z z + B_z ξ with
+//! A_z = [[A_c, B_c], [−C_c, −D_c]], B_z = [0; I]; condition (C5) asks A_z to be Hurwitz.
+//!
+//! Step-start reset, corrected eq. (13) (MODEL.md §4.1 and §6.3 erratum 1): at t = 0 and at
+//! every impact choose x_c so that ξ(T_k⁺) = 0, i.e. solve C_c x_c = −ė − D_c e (with C_c = I:
+//! x_c = −ė − D_c e). This requires n_c = n and C_c invertible, which [`Compensator::new`]
+//! enforces.
+//!
+//! The paper's values (MODEL.md §4.2): A_c = 0, B_c = 100 I, C_c = I, D_c = 20 I, so per joint
+//! A_z = [[0, 100], [−1, −20]] with the double eigenvalue −10.
+
+use nalgebra::{Complex, DMatrix, DVector, Dyn, LU};
+
+use crate::control::ControlError;
+use crate::control::checks::{MIN_RCOND, check_finite_matrix, check_input, check_shape};
+
+/// The linear compensator (A_c, B_c, C_c, D_c), all n × n, with preallocated work buffers so
+/// that [`Compensator::evaluate`] and [`Compensator::reset_state`] never allocate.
+#[derive(Clone, Debug)]
+pub struct Compensator {
+    /// Number of joints n = compensator order n_c.
+    n: usize,
+    /// A_c (n × n).
+    a_c: DMatrix<f64>,
+    /// B_c (n × n).
+    b_c: DMatrix<f64>,
+    /// C_c (n × n), invertible.
+    c_c: DMatrix<f64>,
+    /// D_c (n × n).
+    d_c: DMatrix<f64>,
+    /// LU factorisation of C_c, used by the reset.
+    c_c_lu: LU<f64, Dyn, Dyn>,
+    /// Work copy of x_c (n).
+    x_c: DVector<f64>,
+    /// Work copy of e = q − q_d (n).
+    e: DVector<f64>,
+    /// Work copy of ė = q̇ − q̇_d (n).
+    ed: DVector<f64>,
+    /// ẋ_c = A_c x_c + B_c e (n), output of the last evaluation.
+    xc_dot: DVector<f64>,
+    /// y_c = C_c x_c + D_c e (n), output of the last evaluation.
+    y_c: DVector<f64>,
+    /// q̇_r = q̇_d − y_c (n), output of the last evaluation.
+    qd_r: DVector<f64>,
+    /// q̈_r = q̈_d − C_c ẋ_c − D_c ė (n), output of the last evaluation.
+    qdd_r: DVector<f64>,
+    /// ξ = ė + y_c (n), output of the last evaluation.
+    xi: DVector<f64>,
+    /// Scratch (n).
+    tmp: DVector<f64>,
+}
+
+impl Compensator {
+    /// Builds the compensator from four n × n matrices.
+    ///
+    /// # Errors
+    /// [`ControlError::InvalidGain`] naming the matrix when a shape is not n × n (n from A_c,
+    /// n ≥ 1), an entry is not finite, C_c is singular (σ_min/σ_max < 1e-12) or A_z is not
+    /// Hurwitz (largest real part of its eigenvalues ≥ 0).
+    pub fn new(
+        a_c: DMatrix<f64>,
+        b_c: DMatrix<f64>,
+        c_c: DMatrix<f64>,
+        d_c: DMatrix<f64>,
+    ) -> Result<Self, ControlError> {
+        let n = a_c.nrows();
+        if n == 0 {
+            return Err(ControlError::gain("A_c", "must be at least 1x1, got 0 rows"));
+        }
+        for (what, m) in [("A_c", &a_c), ("B_c", &b_c), ("C_c", &c_c), ("D_c", &d_c)] {
+            check_shape(what, m, n, n)?;
+            check_finite_matrix(what, m)?;
+        }
+        let sv = c_c.clone().singular_values();
+        let (smax, smin) = (sv.max(), sv.min());
+        if smin <= MIN_RCOND * smax {
+            return Err(ControlError::gain(
+                "C_c",
+                format!(
+                    "must be invertible for the step-start reset; singular values range \
+                     {smin:e}..{smax:e} (ratio below {MIN_RCOND:e})"
+                ),
+            ));
+        }
+        let a_z = Self::build_a_z(&a_c, &b_c, &c_c, &d_c);
+        let abscissa = spectral_abscissa(&a_z);
+        if abscissa >= 0.0 || abscissa.is_nan() {
+            return Err(ControlError::gain(
+                "A_z",
+                format!(
+                    "A_z = [[A_c, B_c], [-C_c, -D_c]] is not Hurwitz: largest eigenvalue real \
+                     part {abscissa:e} >= 0 (condition C5)"
+                ),
+            ));
+        }
+        let c_c_lu = c_c.clone().lu();
+        let z = || DVector::zeros(n);
+        Ok(Self {
+            n,
+            a_c,
+            b_c,
+            c_c,
+            d_c,
+            c_c_lu,
+            x_c: z(),
+            e: z(),
+            ed: z(),
+            xc_dot: z(),
+            y_c: z(),
+            qd_r: z(),
+            qdd_r: z(),
+            xi: z(),
+            tmp: z(),
+        })
+    }
+
+    /// The paper's compensator for n joints (MODEL.md §4.2): A_c = 0, B_c = 100 I, C_c = I,
+    /// D_c = 20 I.
+    ///
+    /// # Errors
+    /// [`ControlError::InvalidGain`] when n = 0.
+    pub fn paper(n: usize) -> Result<Self, ControlError> {
+        Self::new(
+            DMatrix::zeros(n, n),
+            DMatrix::identity(n, n) * 100.0,
+            DMatrix::identity(n, n),
+            DMatrix::identity(n, n) * 20.0,
+        )
+    }
+
+    /// Number of joints n (= n_c).
+    #[must_use]
+    pub fn ndof(&self) -> usize {
+        self.n
+    }
+
+    /// A_c (n × n).
+    #[must_use]
+    pub fn a_c(&self) -> &DMatrix<f64> {
+        &self.a_c
+    }
+
+    /// B_c (n × n).
+    #[must_use]
+    pub fn b_c(&self) -> &DMatrix<f64> {
+        &self.b_c
+    }
+
+    /// C_c (n × n).
+    #[must_use]
+    pub fn c_c(&self) -> &DMatrix<f64> {
+        &self.c_c
+    }
+
+    /// D_c (n × n).
+    #[must_use]
+    pub fn d_c(&self) -> &DMatrix<f64> {
+        &self.d_c
+    }
+
+    fn build_a_z(
+        a_c: &DMatrix<f64>,
+        b_c: &DMatrix<f64>,
+        c_c: &DMatrix<f64>,
+        d_c: &DMatrix<f64>,
+    ) -> DMatrix<f64> {
+        let n = a_c.nrows();
+        let mut a_z = DMatrix::zeros(2 * n, 2 * n);
+        a_z.view_mut((0, 0), (n, n)).copy_from(a_c);
+        a_z.view_mut((0, n), (n, n)).copy_from(b_c);
+        a_z.view_mut((n, 0), (n, n)).copy_from(&(-c_c));
+        a_z.view_mut((n, n), (n, n)).copy_from(&(-d_c));
+        a_z
+    }
+
+    /// The error-system matrix A_z = [[A_c, B_c], [−C_c, −D_c]] (2n × 2n) of z = [x_c; e].
+    /// Allocates; not for the control loop.
+    #[must_use]
+    pub fn a_z(&self) -> DMatrix<f64> {
+        Self::build_a_z(&self.a_c, &self.b_c, &self.c_c, &self.d_c)
+    }
+
+    /// The 2n eigenvalues of A_z (nalgebra `complex_eigenvalues`, real Schur form).
+    #[must_use]
+    pub fn a_z_eigenvalues(&self) -> DVector<Complex<f64>> {
+        self.a_z().complex_eigenvalues()
+    }
+
+    /// Largest real part of the eigenvalues of A_z (negative: Hurwitz, condition C5).
+    #[must_use]
+    pub fn a_z_spectral_abscissa(&self) -> f64 {
+        spectral_abscissa(&self.a_z())
+    }
+
+    /// Evaluates the compensator at one instant. Inputs, each of length n: `x_c` the
+    /// compensator state, `e` = q − q_d, `ed` = q̇ − q̇_d, `qd_d` = q̇_d, `qdd_d` = q̈_d. The
+    /// results are read with [`Self::xc_dot`], [`Self::y_c`], [`Self::qd_r`], [`Self::qdd_r`]
+    /// and [`Self::xi`]. Allocation-free.
+    ///
+    /// # Errors
+    /// [`ControlError::Dynamics`] when a slice has the wrong length or a non-finite entry.
+    pub fn evaluate(
+        &mut self,
+        x_c: &[f64],
+        e: &[f64],
+        ed: &[f64],
+        qd_d: &[f64],
+        qdd_d: &[f64],
+    ) -> Result<(), ControlError> {
+        let n = self.n;
+        check_input("x_c", x_c, n)?;
+        check_input("e", e, n)?;
+        check_input("ed", ed, n)?;
+        check_input("qd_d", qd_d, n)?;
+        check_input("qdd_d", qdd_d, n)?;
+        self.x_c.copy_from_slice(x_c);
+        self.e.copy_from_slice(e);
+        self.ed.copy_from_slice(ed);
+        // ẋ_c = A_c x_c + B_c e
+        self.xc_dot.gemv(1.0, &self.a_c, &self.x_c, 0.0);
+        self.xc_dot.gemv(1.0, &self.b_c, &self.e, 1.0);
+        // y_c = C_c x_c + D_c e
+        self.y_c.gemv(1.0, &self.c_c, &self.x_c, 0.0);
+        self.y_c.gemv(1.0, &self.d_c, &self.e, 1.0);
+        // ẏ_c = C_c ẋ_c + D_c ė
+        self.tmp.gemv(1.0, &self.c_c, &self.xc_dot, 0.0);
+        self.tmp.gemv(1.0, &self.d_c, &self.ed, 1.0);
+        for i in 0..n {
+            self.qd_r[i] = qd_d[i] - self.y_c[i];
+            self.qdd_r[i] = qdd_d[i] - self.tmp[i];
+            self.xi[i] = self.ed[i] + self.y_c[i];
+        }
+        Ok(())
+    }
+
+    /// ẋ_c (n) of the last [`Self::evaluate`].
+    #[must_use]
+    pub fn xc_dot(&self) -> &[f64] {
+        self.xc_dot.as_slice()
+    }
+
+    /// y_c (n) of the last [`Self::evaluate`].
+    #[must_use]
+    pub fn y_c(&self) -> &[f64] {
+        self.y_c.as_slice()
+    }
+
+    /// q̇_r (n) of the last [`Self::evaluate`].
+    #[must_use]
+    pub fn qd_r(&self) -> &[f64] {
+        self.qd_r.as_slice()
+    }
+
+    /// q̈_r (n) of the last [`Self::evaluate`].
+    #[must_use]
+    pub fn qdd_r(&self) -> &[f64] {
+        self.qdd_r.as_slice()
+    }
+
+    /// ξ = ė + y_c (n) of the last [`Self::evaluate`].
+    #[must_use]
+    pub fn xi(&self) -> &[f64] {
+        self.xi.as_slice()
+    }
+
+    pub(crate) fn xi_vec(&self) -> &DVector<f64> {
+        &self.xi
+    }
+
+    /// The step-start reset (corrected eq. (13)): writes into `x_c_out` (n) the x_c that
+    /// solves C_c x_c = −ė − D_c e, so that ξ = ė + C_c x_c + D_c e = 0 right after the reset.
+    /// `e` = q − q_d and `ed` = q̇ − q̇_d, length n. Allocation-free (LU solve in place).
+    ///
+    /// # Errors
+    /// [`ControlError::Dynamics`] when a slice has the wrong length or a non-finite entry.
+    pub fn reset_state(
+        &mut self,
+        e: &[f64],
+        ed: &[f64],
+        x_c_out: &mut [f64],
+    ) -> Result<(), ControlError> {
+        let n = self.n;
+        check_input("e", e, n)?;
+        check_input("ed", ed, n)?;
+        if x_c_out.len() != n {
+            return Err(crate::DynamicsError::DimensionMismatch {
+                what: "x_c_out",
+                expected: n.to_string(),
+                got: x_c_out.len().to_string(),
+            }
+            .into());
+        }
+        self.e.copy_from_slice(e);
+        // tmp = −ė − D_c e
+        self.tmp.copy_from_slice(ed);
+        self.tmp.gemv(-1.0, &self.d_c, &self.e, -1.0);
+        if !self.c_c_lu.solve_mut(&mut self.tmp) {
+            // Unreachable for a C_c accepted by `new`; reported rather than panicking.
+            return Err(ControlError::gain("C_c", "LU solve failed (singular C_c)"));
+        }
+        x_c_out.copy_from_slice(self.tmp.as_slice());
+        Ok(())
+    }
+}
+
+/// Largest real part of the eigenvalues of a square matrix (NaN-free input assumed: callers
+/// check finiteness first, `complex_eigenvalues` would not terminate on NaN).
+fn spectral_abscissa(a: &DMatrix<f64>) -> f64 {
+    a.complex_eigenvalues()
+        .iter()
+        .map(|z| z.re)
+        .fold(f64::NEG_INFINITY, f64::max)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::{Rng, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
+
+    /// ξ after the reset, recomputed from the definition ξ = ė + C_c x_c + D_c e.
+    fn xi_after_reset(c: &mut Compensator, e: &[f64], ed: &[f64]) -> f64 {
+        let n = c.ndof();
+        let mut xc = vec![0.0; n];
+        c.reset_state(e, ed, &mut xc).unwrap();
+        let zeros = vec![0.0; n];
+        c.evaluate(&xc, e, ed, &zeros, &zeros).unwrap();
+        c.xi().iter().fold(0.0_f64, |m, v| m.max(v.abs()))
+    }
+
+    #[test]
+    fn reset_zeroes_xi_identity_c_c() {
+        let mut rng = ChaCha8Rng::seed_from_u64(1);
+        let mut c = Compensator::paper(9).unwrap();
+        for _ in 0..100 {
+            let e: Vec<f64> = (0..9).map(|_| rng.random_range(-1.0..1.0)).collect();
+            let ed: Vec<f64> = (0..9).map(|_| rng.random_range(-5.0..5.0)).collect();
+            assert!(xi_after_reset(&mut c, &e, &ed) <= 1e-12);
+        }
+        // C_c = I: x_c = −ė − 20 e exactly.
+        let e = [0.2; 9];
+        let ed = [0.3; 9];
+        let mut xc = [0.0; 9];
+        c.reset_state(&e, &ed, &mut xc).unwrap();
+        for v in xc {
+            assert!((v - (-0.3 - 20.0 * 0.2)).abs() < 1e-15);
+        }
+    }
+
+    #[test]
+    fn reset_zeroes_xi_general_c_c() {
+        let mut rng = ChaCha8Rng::seed_from_u64(2);
+        let n = 4;
+        // Well-conditioned non-identity C_c: I + small random, plus random A_c, D_c with a
+        // Hurwitz A_z (B_c = 100 I, D_c = 20 I + small, A_c = −I).
+        let mut c_c = DMatrix::identity(n, n);
+        for v in c_c.iter_mut() {
+            *v += rng.random_range(-0.3..0.3);
+        }
+        let a_c = -DMatrix::identity(n, n);
+        let b_c = DMatrix::identity(n, n) * 100.0;
+        let d_c = DMatrix::from_fn(n, n, |i, j| if i == j { 20.0 } else { 0.5 });
+        let mut c = Compensator::new(a_c, b_c, c_c.clone(), d_c).unwrap();
+        assert!(c.a_z_spectral_abscissa() < 0.0);
+        assert!((c.c_c() - DMatrix::identity(n, n)).amax() > 0.05);
+        for _ in 0..100 {
+            let e: Vec<f64> = (0..n).map(|_| rng.random_range(-1.0..1.0)).collect();
+            let ed: Vec<f64> = (0..n).map(|_| rng.random_range(-5.0..5.0)).collect();
+            assert!(xi_after_reset(&mut c, &e, &ed) <= 1e-12);
+        }
+    }
+
+    #[test]
+    fn paper_a_z_is_hurwitz_with_double_eigenvalue_minus_ten() {
+        let c = Compensator::paper(9).unwrap();
+        let a_z = c.a_z();
+        // (A_z + 10 I)² = 0 exactly: the minimal polynomial is (s + 10)², so every eigenvalue
+        // is exactly −10 and each joint's block is a 2×2 Jordan block (double eigenvalue).
+        let shifted = &a_z + DMatrix::identity(18, 18) * 10.0;
+        assert_eq!((&shifted * &shifted).amax(), 0.0);
+        assert!(shifted.amax() > 0.0);
+        // The numerical eigenvalues of a defective eigenvalue are perturbed by ~sqrt(eps·|A|)
+        // ≈ 1e-7; allow 1e-5.
+        let eig = c.a_z_eigenvalues();
+        assert_eq!(eig.len(), 18);
+        for z in eig.iter() {
+            assert!((z.re + 10.0).abs() < 1e-5 && z.im.abs() < 1e-5, "{z}");
+        }
+        assert!(c.a_z_spectral_abscissa() < 0.0);
+    }
+
+    #[test]
+    fn non_hurwitz_and_singular_rejected() {
+        let n = 2;
+        let i = DMatrix::<f64>::identity(n, n);
+        // D_c = −20 I: per joint [[0, 100], [−1, 20]] has eigenvalues +10 (double).
+        let err = Compensator::new(i.clone() * 0.0, &i * 100.0, i.clone(), &i * -20.0).unwrap_err();
+        assert!(matches!(err, ControlError::InvalidGain { what: "A_z", .. }), "{err}");
+        let err = Compensator::new(i.clone() * 0.0, &i * 100.0, i.clone() * 0.0, &i * 20.0)
+            .unwrap_err();
+        assert!(matches!(err, ControlError::InvalidGain { what: "C_c", .. }), "{err}");
+        let err = Compensator::new(i.clone() * 0.0, DMatrix::zeros(3, 2), i.clone(), &i * 20.0)
+            .unwrap_err();
+        assert!(matches!(err, ControlError::InvalidGain { what: "B_c", .. }), "{err}");
+        let mut bad = &i * 20.0;
+        bad[(0, 1)] = f64::NAN;
+        let err = Compensator::new(i.clone() * 0.0, &i * 100.0, i.clone(), bad).unwrap_err();
+        assert!(matches!(err, ControlError::InvalidGain { what: "D_c", .. }), "{err}");
+    }
+
+    #[test]
+    fn evaluate_matches_definitions() {
+        let mut c = Compensator::paper(2).unwrap();
+        let xc = [1.0, -2.0];
+        let e = [0.1, 0.2];
+        let ed = [0.3, -0.4];
+        let qd_d = [0.5, 0.6];
+        let qdd_d = [0.7, 0.8];
+        c.evaluate(&xc, &e, &ed, &qd_d, &qdd_d).unwrap();
+        // ẋ_c = 100 e, y_c = x_c + 20 e, q̇_r = q̇_d − y_c, q̈_r = q̈_d − 100 e − 20 ė.
+        let want_xcd = [10.0, 20.0];
+        let want_yc = [3.0, 2.0];
+        for k in 0..2 {
+            assert!((c.xc_dot()[k] - want_xcd[k]).abs() < 1e-12);
+            assert!((c.y_c()[k] - want_yc[k]).abs() < 1e-12);
+            assert!((c.qd_r()[k] - (qd_d[k] - want_yc[k])).abs() < 1e-12);
+            let qdd_r = qdd_d[k] - 100.0 * e[k] - 20.0 * ed[k];
+            assert!((c.qdd_r()[k] - qdd_r).abs() < 1e-12);
+            assert!((c.xi()[k] - (ed[k] + want_yc[k])).abs() < 1e-12);
+        }
+        assert!(c.evaluate(&xc, &e, &ed, &qd_d, &[0.0]).is_err());
+    }
+}
