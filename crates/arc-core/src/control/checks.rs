@@ -37,7 +37,10 @@ pub(crate) fn check_shape(
 }
 
 /// Checks that every entry of `m` is finite.
-pub(crate) fn check_finite_matrix(what: &'static str, m: &DMatrix<f64>) -> Result<(), ControlError> {
+pub(crate) fn check_finite_matrix(
+    what: &'static str,
+    m: &DMatrix<f64>,
+) -> Result<(), ControlError> {
     for c in 0..m.ncols() {
         for r in 0..m.nrows() {
             let v = m[(r, c)];
@@ -99,7 +102,11 @@ pub(crate) fn check_non_negative(what: &'static str, v: f64) -> Result<(), Contr
 
 /// Checks that `m` is a finite, symmetric positive definite `dim × dim` matrix (symmetry to
 /// [`SYMMETRY_RTOL`], positive definiteness by a Cholesky factorisation).
-pub(crate) fn check_spd(what: &'static str, m: &DMatrix<f64>, dim: usize) -> Result<(), ControlError> {
+pub(crate) fn check_spd(
+    what: &'static str,
+    m: &DMatrix<f64>,
+    dim: usize,
+) -> Result<(), ControlError> {
     check_shape(what, m, dim, dim)?;
     check_finite_matrix(what, m)?;
     let scale = m.amax().max(f64::MIN_POSITIVE);

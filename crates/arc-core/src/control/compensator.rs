@@ -72,7 +72,10 @@ impl Compensator {
     ) -> Result<Self, ControlError> {
         let n = a_c.nrows();
         if n == 0 {
-            return Err(ControlError::gain("A_c", "must be at least 1x1, got 0 rows"));
+            return Err(ControlError::gain(
+                "A_c",
+                "must be at least 1x1, got 0 rows",
+            ));
         }
         for (what, m) in [("A_c", &a_c), ("B_c", &b_c), ("C_c", &c_c), ("D_c", &d_c)] {
             check_shape(what, m, n, n)?;
@@ -402,17 +405,29 @@ mod tests {
         let i = DMatrix::<f64>::identity(n, n);
         // D_c = −20 I: per joint [[0, 100], [−1, 20]] has eigenvalues +10 (double).
         let err = Compensator::new(i.clone() * 0.0, &i * 100.0, i.clone(), &i * -20.0).unwrap_err();
-        assert!(matches!(err, ControlError::InvalidGain { what: "A_z", .. }), "{err}");
-        let err = Compensator::new(i.clone() * 0.0, &i * 100.0, i.clone() * 0.0, &i * 20.0)
-            .unwrap_err();
-        assert!(matches!(err, ControlError::InvalidGain { what: "C_c", .. }), "{err}");
+        assert!(
+            matches!(err, ControlError::InvalidGain { what: "A_z", .. }),
+            "{err}"
+        );
+        let err =
+            Compensator::new(i.clone() * 0.0, &i * 100.0, i.clone() * 0.0, &i * 20.0).unwrap_err();
+        assert!(
+            matches!(err, ControlError::InvalidGain { what: "C_c", .. }),
+            "{err}"
+        );
         let err = Compensator::new(i.clone() * 0.0, DMatrix::zeros(3, 2), i.clone(), &i * 20.0)
             .unwrap_err();
-        assert!(matches!(err, ControlError::InvalidGain { what: "B_c", .. }), "{err}");
+        assert!(
+            matches!(err, ControlError::InvalidGain { what: "B_c", .. }),
+            "{err}"
+        );
         let mut bad = &i * 20.0;
         bad[(0, 1)] = f64::NAN;
         let err = Compensator::new(i.clone() * 0.0, &i * 100.0, i.clone(), bad).unwrap_err();
-        assert!(matches!(err, ControlError::InvalidGain { what: "D_c", .. }), "{err}");
+        assert!(
+            matches!(err, ControlError::InvalidGain { what: "D_c", .. }),
+            "{err}"
+        );
     }
 
     #[test]

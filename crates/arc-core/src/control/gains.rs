@@ -140,7 +140,12 @@ impl ArcGains {
 
     /// The compensator (validates A_c, B_c, C_c, D_c).
     pub(crate) fn compensator(&self) -> Result<Compensator, ControlError> {
-        Compensator::new(self.a_c.clone(), self.b_c.clone(), self.c_c.clone(), self.d_c.clone())
+        Compensator::new(
+            self.a_c.clone(),
+            self.b_c.clone(),
+            self.c_c.clone(),
+            self.d_c.clone(),
+        )
     }
 
     /// Validates K_ξ (n × n, SPD).
@@ -152,7 +157,10 @@ impl ArcGains {
     pub(crate) fn check_adaptation(&self) -> Result<(), ControlError> {
         let p = self.nparams();
         if p == 0 {
-            return Err(ControlError::gain("beta_hat0", "needs at least one parameter, got 0"));
+            return Err(ControlError::gain(
+                "beta_hat0",
+                "needs at least one parameter, got 0",
+            ));
         }
         check_gain_vector("beta_hat0", &self.beta_hat0, p)?;
         check_spd("Gamma", &self.gamma, p)
@@ -162,7 +170,10 @@ impl ArcGains {
     pub(crate) fn check_beta_hat0(&self) -> Result<(), ControlError> {
         let p = self.nparams();
         if p == 0 {
-            return Err(ControlError::gain("beta_hat0", "needs at least one parameter, got 0"));
+            return Err(ControlError::gain(
+                "beta_hat0",
+                "needs at least one parameter, got 0",
+            ));
         }
         check_gain_vector("beta_hat0", &self.beta_hat0, p)
     }
@@ -177,7 +188,14 @@ impl ArcGains {
         check_non_negative("h_f", self.h_f)?;
         self.check_box_lengths()?;
         let beta_m = self.beta_m()?;
-        RobustTerm::new(self.k_s.clone(), self.phi, self.eps1, self.eps2, beta_m, self.h_f)
+        RobustTerm::new(
+            self.k_s.clone(),
+            self.phi,
+            self.eps1,
+            self.eps2,
+            beta_m,
+            self.h_f,
+        )
     }
 
     /// The projection (validates the parameter box).

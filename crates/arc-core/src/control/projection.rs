@@ -59,7 +59,10 @@ pub(crate) fn check_box(lower: &[f64], upper: &[f64], eps: &[f64]) -> Result<(),
     }
     for (what, v) in [("beta_min", lower), ("beta_max", upper), ("eps_beta", eps)] {
         if let Some(i) = v.iter().position(|x| !x.is_finite()) {
-            return Err(ControlError::gain(what, format!("entry {i} is not finite ({})", v[i])));
+            return Err(ControlError::gain(
+                what,
+                format!("entry {i} is not finite ({})", v[i]),
+            ));
         }
     }
     for i in 0..p {
@@ -142,8 +145,7 @@ impl SmoothProjection {
     #[must_use]
     pub fn contains(&self, x: &[f64]) -> bool {
         x.len() == self.len()
-            && x
-                .iter()
+            && x.iter()
                 .zip(self.lower.iter().zip(&self.upper))
                 .all(|(v, (a, b))| *a <= *v && *v <= *b)
     }
@@ -242,7 +244,8 @@ mod tests {
         }
         xs.extend([0.0, 1.0, 10.0, -10.0]);
         for x in xs {
-            let fd = (smooth_project(x + h, A, B, EPS) - smooth_project(x - h, A, B, EPS)) / (2.0 * h);
+            let fd =
+                (smooth_project(x + h, A, B, EPS) - smooth_project(x - h, A, B, EPS)) / (2.0 * h);
             let d = smooth_project_derivative(x, A, B, EPS);
             assert!((fd - d).abs() < 1e-7, "x = {x}: fd {fd} vs {d}");
             assert!((0.0..=1.0).contains(&d));
@@ -261,8 +264,26 @@ mod tests {
         assert!(!p.contains(&[2.7, 2.4, 10.8]));
         assert!(p.project_into(&[0.0; 2], &mut out).is_err());
         let err = SmoothProjection::new(&[1.0], &[1.0], &[0.01]).unwrap_err();
-        assert!(matches!(err, ControlError::InvalidGain { what: "beta_min", .. }), "{err}");
+        assert!(
+            matches!(
+                err,
+                ControlError::InvalidGain {
+                    what: "beta_min",
+                    ..
+                }
+            ),
+            "{err}"
+        );
         let err = SmoothProjection::new(&[0.0], &[1.0], &[0.0]).unwrap_err();
-        assert!(matches!(err, ControlError::InvalidGain { what: "eps_beta", .. }), "{err}");
+        assert!(
+            matches!(
+                err,
+                ControlError::InvalidGain {
+                    what: "eps_beta",
+                    ..
+                }
+            ),
+            "{err}"
+        );
     }
 }

@@ -17,7 +17,9 @@
 use nalgebra::{DMatrix, DVectorView, DVectorViewMut};
 
 use crate::control::ControlError;
-use crate::control::checks::{check_input, check_non_negative, check_positive, check_slice, check_spd};
+use crate::control::checks::{
+    check_input, check_non_negative, check_positive, check_slice, check_spd,
+};
 
 /// Which region of eq. (12) was active (for chattering diagnostics).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -78,7 +80,10 @@ impl RobustTerm {
     ) -> Result<Self, ControlError> {
         let n = k_s.nrows();
         if n == 0 {
-            return Err(ControlError::gain("K_s", "must be at least 1x1, got 0 rows"));
+            return Err(ControlError::gain(
+                "K_s",
+                "must be at least 1x1, got 0 rows",
+            ));
         }
         check_spd("K_s", &k_s, n)?;
         check_positive("phi", phi)?;
@@ -153,7 +158,12 @@ impl RobustTerm {
     /// # Errors
     /// [`ControlError::Dynamics`] when a slice has the wrong length or `xi` a non-finite
     /// entry; [`ControlError::InvalidGain`] when `h_s` is negative or not finite.
-    pub fn eval(&self, xi: &[f64], h_s: f64, u_r: &mut [f64]) -> Result<RobustEvaluation, ControlError> {
+    pub fn eval(
+        &self,
+        xi: &[f64],
+        h_s: f64,
+        u_r: &mut [f64],
+    ) -> Result<RobustEvaluation, ControlError> {
         let n = self.ndof();
         check_input("xi", xi, n)?;
         check_slice("u_r", u_r, n)?;
@@ -219,7 +229,10 @@ mod tests {
         let (u, ev) = eval(&t, &[1.2, 1.6], h_s);
         assert_eq!(ev.region, RobustRegion::Transition);
         assert!((ev.c1 - 2.0 / 3.0).abs() < 1e-14);
-        assert!((u[0] + 15.6).abs() < 1e-12 && (u[1] + 20.8).abs() < 1e-12, "{u:?}");
+        assert!(
+            (u[0] + 15.6).abs() < 1e-12 && (u[1] + 20.8).abs() < 1e-12,
+            "{u:?}"
+        );
         // Switching: ξ = [3, 4], ‖ξ‖ = 5 → u_r = −19·[0.6, 0.8] = [−11.4, −15.2].
         let (u, ev) = eval(&t, &[3.0, 4.0], h_s);
         assert_eq!(ev.region, RobustRegion::Switching);
@@ -240,7 +253,10 @@ mod tests {
             // Largest slope of eq. (12) near the boundaries: ‖∂u_r/∂ξ‖ ≲ max(K_s, h_s/(ε2 φ_h))
             // + h_s/φ_h ≈ 38; a 2e-9 step moves u_r by < 1e-7. A jump would be O(1).
             for k in 0..2 {
-                assert!((ub[k] - ua[k]).abs() < 1e-7, "jump at {boundary}: {ub:?} vs {ua:?}");
+                assert!(
+                    (ub[k] - ua[k]).abs() < 1e-7,
+                    "jump at {boundary}: {ub:?} vs {ua:?}"
+                );
             }
         }
     }
@@ -249,12 +265,15 @@ mod tests {
     fn xi_dot_u_r_non_positive() {
         let mut rng = ChaCha8Rng::seed_from_u64(3);
         // A non-diagonal SPD K_s.
-        let k_s = DMatrix::from_row_slice(3, 3, &[20.0, 3.0, -1.0, 3.0, 15.0, 2.0, -1.0, 2.0, 10.0]);
+        let k_s =
+            DMatrix::from_row_slice(3, 3, &[20.0, 3.0, -1.0, 3.0, 15.0, 2.0, -1.0, 2.0, 10.0]);
         let t = RobustTerm::new(k_s, 30.0, 1.0, 0.5, 18.76, 30.0).unwrap();
         let mut u = [0.0; 3];
         for _ in 0..10_000 {
             let scale = 10f64.powf(rng.random_range(-4.0..1.0));
-            let xi: Vec<f64> = (0..3).map(|_| scale * rng.random_range(-1.0..1.0)).collect();
+            let xi: Vec<f64> = (0..3)
+                .map(|_| scale * rng.random_range(-1.0..1.0))
+                .collect();
             let h_s = t.gain(rng.random_range(0.0..20.0));
             t.eval(&xi, h_s, &mut u).unwrap();
             let dot: f64 = xi.iter().zip(&u).map(|(a, b)| a * b).sum();

@@ -125,7 +125,8 @@ impl<C: Controller> Controller for TorqueSaturation<C> {
         state_dot: &mut [f64],
     ) -> Result<(), ControlError> {
         check_slice("u", u, self.u_max.len())?;
-        self.inner.torque(t, q, qd, reference, state, u, state_dot)?;
+        self.inner
+            .torque(t, q, qd, reference, state, u, state_dot)?;
         self.calls += 1;
         for ((ui, lim), c) in u.iter_mut().zip(&self.u_max).zip(&mut self.clipped) {
             let v = ui.clamp(-*lim, *lim);

@@ -119,17 +119,33 @@ impl<M: LinearInParameters + Send> SlidingLaw<M> {
             ))
         };
         if parts.comp.ndof() != n {
-            return dim("A_c", format!("{n}x{n}"), format!("{0}x{0}", parts.comp.ndof()));
+            return dim(
+                "A_c",
+                format!("{n}x{n}"),
+                format!("{0}x{0}", parts.comp.ndof()),
+            );
         }
         if parts.k_xi.nrows() != n {
-            return dim("K_xi", format!("{n}x{n}"), format!("{0}x{0}", parts.k_xi.nrows()));
+            return dim(
+                "K_xi",
+                format!("{n}x{n}"),
+                format!("{0}x{0}", parts.k_xi.nrows()),
+            );
         }
         if parts.beta_hat0.len() != p {
-            return dim("beta_hat0", p.to_string(), parts.beta_hat0.len().to_string());
+            return dim(
+                "beta_hat0",
+                p.to_string(),
+                parts.beta_hat0.len().to_string(),
+            );
         }
         let gamma_dim = parts.gamma.as_ref().map_or(p, DMatrix::nrows);
         if gamma_dim != p {
-            return dim("Gamma", format!("{p}x{p}"), format!("{gamma_dim}x{gamma_dim}"));
+            return dim(
+                "Gamma",
+                format!("{p}x{p}"),
+                format!("{gamma_dim}x{gamma_dim}"),
+            );
         }
         let box_len = parts.projection.as_ref().map_or(p, SmoothProjection::len);
         if box_len != p {
@@ -233,7 +249,8 @@ impl<M: LinearInParameters + Send> SlidingLaw<M> {
     /// Loads β̂ raw from the state (or β̂(0)) and β̂_used = π(β̂) or β̂.
     fn load_estimate(&mut self, state: &[f64]) -> Result<(), ControlError> {
         if self.adapts() {
-            self.beta_raw.copy_from_slice(&state[self.n..self.n + self.p]);
+            self.beta_raw
+                .copy_from_slice(&state[self.n..self.n + self.p]);
         } else {
             self.beta_raw.copy_from(&self.beta_hat0);
         }
@@ -255,7 +272,11 @@ impl<M: LinearInParameters + Send> Controller for SlidingLaw<M> {
     }
 
     fn state_len(&self) -> usize {
-        if self.adapts() { self.n + self.p } else { self.n }
+        if self.adapts() {
+            self.n + self.p
+        } else {
+            self.n
+        }
     }
 
     /// x_c = 0 and, when adapting, β̂ = β̂(0). Writes only the entries that fit.
@@ -287,8 +308,14 @@ impl<M: LinearInParameters + Send> Controller for SlidingLaw<M> {
             reference.qd,
             reference.qdd,
         )?;
-        self.model
-            .regressor_into(q, qd, self.comp.qd_r(), self.comp.qdd_r(), &mut self.y, &mut self.f0)?;
+        self.model.regressor_into(
+            q,
+            qd,
+            self.comp.qd_r(),
+            self.comp.qdd_r(),
+            &mut self.y,
+            &mut self.f0,
+        )?;
         self.load_estimate(state)?;
         self.y_norm = self.y.norm();
         let xi = self.comp.xi_vec();

@@ -99,7 +99,10 @@ mod tests {
         let mut out = [0.0; 2];
         f.eval(0.25, &[0.0; 2], &[0.1, -1e3], &mut out).unwrap();
         // i = 1: 5 sin(π/2 + 1) + 4 tanh(1); i = 2: 5 sin(π/2 + 2) − 4.
-        let want = [5.0 * (PI / 2.0 + 1.0).sin() + 4.0 * 1f64.tanh(), 5.0 * (PI / 2.0 + 2.0).sin() - 4.0];
+        let want = [
+            5.0 * (PI / 2.0 + 1.0).sin() + 4.0 * 1f64.tanh(),
+            5.0 * (PI / 2.0 + 2.0).sin() - 4.0,
+        ];
         assert!((out[0] - want[0]).abs() < 1e-12 && (out[1] - want[1]).abs() < 1e-12);
         assert!((BaselineUnmodeled::paper(9).norm_bound().unwrap() - 27.0).abs() < 1e-12);
         assert!(f.eval(0.0, &[0.0; 3], &[0.0; 2], &mut out).is_err());

@@ -26,7 +26,11 @@ impl SmoothFriction {
     ///
     /// # Errors
     /// [`ControlError::InvalidSetting`] naming the offending setting.
-    pub fn new(coulomb: &[f64], velocity_scale: &[f64], viscous: &[f64]) -> Result<Self, ControlError> {
+    pub fn new(
+        coulomb: &[f64],
+        velocity_scale: &[f64],
+        viscous: &[f64],
+    ) -> Result<Self, ControlError> {
         let n = coulomb.len();
         check_setting("coulomb", coulomb, n, false)?;
         check_setting("velocity_scale", velocity_scale, n, true)?;
@@ -42,8 +46,17 @@ impl SmoothFriction {
     ///
     /// # Errors
     /// As [`Self::new`].
-    pub fn uniform(n: usize, coulomb: f64, velocity_scale: f64, viscous: f64) -> Result<Self, ControlError> {
-        Self::new(&vec![coulomb; n], &vec![velocity_scale; n], &vec![viscous; n])
+    pub fn uniform(
+        n: usize,
+        coulomb: f64,
+        velocity_scale: f64,
+        viscous: f64,
+    ) -> Result<Self, ControlError> {
+        Self::new(
+            &vec![coulomb; n],
+            &vec![velocity_scale; n],
+            &vec![viscous; n],
+        )
     }
 }
 
@@ -55,7 +68,8 @@ impl UnmodeledTerm for SmoothFriction {
     fn eval(&mut self, t: f64, q: &[f64], qd: &[f64], out: &mut [f64]) -> Result<(), ControlError> {
         check_eval_args(self.coulomb.len(), t, q, qd, out)?;
         for i in 0..out.len() {
-            out[i] = self.coulomb[i] * (qd[i] / self.velocity_scale[i]).tanh() + self.viscous[i] * qd[i];
+            out[i] =
+                self.coulomb[i] * (qd[i] / self.velocity_scale[i]).tanh() + self.viscous[i] * qd[i];
         }
         Ok(())
     }

@@ -116,12 +116,17 @@ mod tests {
         // 40 000 samples: the standard error of the mean is 0.005, of the variance ≈ 0.007;
         // 5-sigma tolerances.
         let m = 40_000;
-        let xs: Vec<f64> = (0..m).map(|k| hashed_standard_normal(42, k - 20_000, 3)).collect();
+        let xs: Vec<f64> = (0..m)
+            .map(|k| hashed_standard_normal(42, k - 20_000, 3))
+            .collect();
         let mean = xs.iter().sum::<f64>() / m as f64;
         let var = xs.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (m - 1) as f64;
         let frac_1sigma = xs.iter().filter(|x| x.abs() < 1.0).count() as f64 / m as f64;
         assert!(mean.abs() < 0.025, "mean {mean}");
         assert!((var - 1.0).abs() < 0.035, "var {var}");
-        assert!((frac_1sigma - 0.6827).abs() < 0.012, "P(|x|<1) = {frac_1sigma}");
+        assert!(
+            (frac_1sigma - 0.6827).abs() < 0.012,
+            "P(|x|<1) = {frac_1sigma}"
+        );
     }
 }

@@ -77,7 +77,14 @@ mod tests {
     fn alternates_every_period() {
         let mut d = SquareWave::paper(2);
         let mut out = [0.0; 2];
-        for (t, s) in [(0.0, 1.0), (0.1999, 1.0), (0.2, -1.0), (0.39, -1.0), (0.41, 1.0), (-0.1, -1.0)] {
+        for (t, s) in [
+            (0.0, 1.0),
+            (0.1999, 1.0),
+            (0.2, -1.0),
+            (0.39, -1.0),
+            (0.41, 1.0),
+            (-0.1, -1.0),
+        ] {
             d.eval(t, &[0.0; 2], &[0.0; 2], &mut out).unwrap();
             assert_eq!(out, [10.0 * s; 2], "t = {t}");
         }

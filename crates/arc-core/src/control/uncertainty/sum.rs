@@ -87,14 +87,19 @@ mod tests {
     fn sums_values_and_bounds() {
         let mut s = SumOfTerms::new(
             2,
-            vec![Box::new(BaselineUnmodeled::paper(2)), Box::new(SquareWave::paper(2))],
+            vec![
+                Box::new(BaselineUnmodeled::paper(2)),
+                Box::new(SquareWave::paper(2)),
+            ],
         )
         .unwrap();
         let mut out = [0.0; 2];
         let (mut a, mut b) = ([0.0; 2], [0.0; 2]);
         let (q, qd) = ([0.1, 0.2], [0.3, -0.4]);
         s.eval(0.3, &q, &qd, &mut out).unwrap();
-        BaselineUnmodeled::paper(2).eval(0.3, &q, &qd, &mut a).unwrap();
+        BaselineUnmodeled::paper(2)
+            .eval(0.3, &q, &qd, &mut a)
+            .unwrap();
         SquareWave::paper(2).eval(0.3, &q, &qd, &mut b).unwrap();
         for k in 0..2 {
             assert!((out[k] - a[k] - b[k]).abs() < 1e-14);
