@@ -1,1 +1,75 @@
-//! arcbiped native bindings (built by maturin).
+//! arcbiped native bindings, built by maturin into `arcbiped._native`.
+//!
+//! Layout: [`errors`] holds the Python exception tree and the mapping of the core's errors,
+//! [`conv`] the numpy adapters. Each binding only converts (via [`conv`]), calls the core and
+//! maps the error (via [`errors`]); no math lives here.
+
+pub mod conv;
+pub mod errors;
+
+use numpy::{PyArray1, PyArray2};
+use pyo3::prelude::*;
+
+/// Validates a length-``n`` real vector and returns it as a float64 array.
+///
+/// The input itself is returned when it already is a C-contiguous float64 array of shape
+/// ``(n,)`` (no copy, like ``numpy.asarray``); otherwise a converted copy is returned.
+///
+/// :param name: the argument name used in error messages, e.g. ``"q"``.
+/// :param array: any array-like of real numbers.
+/// :param n: the required length.
+/// :raises ShapeError: if the shape is not ``(n,)``.
+/// :raises NonFiniteError: if an entry is NaN or infinite.
+/// :raises TypeError: if the data are not real numbers.
+#[pyfunction]
+#[pyo3(signature = (name, array, n))]
+fn check_vector<'py>(
+    name: &str,
+    array: &Bound<'py, PyAny>,
+    n: usize,
+) -> PyResult<Bound<'py, PyArray1<f64>>> {
+    let py = array.py();
+    let vector = conv::read_vector(name, array, n)?;
+    conv::ensure_finite(py, name, vector.as_slice())?;
+    Ok(match vector.source() {
+        Some(source) => source.clone(),
+        None => conv::vector_out(py, vector.as_slice()),
+    })
+}
+
+/// Validates an ``(N, n)`` batch of real vectors (one per row) and returns it as float64.
+///
+/// The input itself is returned when it already is a C-contiguous float64 array of shape
+/// ``(N, n)``; otherwise a converted C-order copy is returned.
+///
+/// :param name: the argument name used in error messages, e.g. ``"qs"``.
+/// :param array: any 2-D array-like of real numbers.
+/// :param n: the required number of columns.
+/// :raises ShapeError: if the array is not 2-D with ``n`` columns.
+/// :raises NonFiniteError: if an entry is NaN or infinite.
+/// :raises TypeError: if the data are not real numbers.
+#[pyfunction]
+#[pyo3(signature = (name, array, n))]
+fn check_batch<'py>(
+    name: &str,
+    array: &Bound<'py, PyAny>,
+    n: usize,
+) -> PyResult<Bound<'py, PyArray2<f64>>> {
+    let py = array.py();
+    let batch = conv::read_batch(name, array, n)?;
+    conv::ensure_finite_rows(py, name, batch.as_slice(), n)?;
+    match batch {
+        conv::Batch::Borrowed(view) => Ok((*view).clone()),
+        conv::Batch::Owned { values, rows } => conv::batch_vectors_out(py, rows, n, values),
+    }
+}
+
+/// The native core of arcbiped (Rust, PyO3).
+#[pymodule]
+fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    errors::register(m)?;
+    m.add_function(wrap_pyfunction!(check_vector, m)?)?;
+    m.add_function(wrap_pyfunction!(check_batch, m)?)?;
+    Ok(())
+}

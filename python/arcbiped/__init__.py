@@ -1,0 +1,27 @@
+"""arcbiped: adaptive robust control of a 9-DOF 3-D biped.
+
+The dynamics, controllers and hybrid simulation run in Rust (``arcbiped._native``); this
+package re-exports the typed public surface. Every error arcbiped raises derives from
+:class:`ArcError`; the ones about an argument's value (shape, finiteness, parameter range,
+positive definiteness) are also :class:`ValueError`.
+"""
+
+from arcbiped._native import (
+    ArcError,
+    InvalidParameterError,
+    NonFiniteError,
+    NotPositiveDefiniteError,
+    ShapeError,
+    SimulationError,
+    __version__,
+)
+
+__all__ = [
+    "ArcError",
+    "InvalidParameterError",
+    "NonFiniteError",
+    "NotPositiveDefiniteError",
+    "ShapeError",
+    "SimulationError",
+    "__version__",
+]
