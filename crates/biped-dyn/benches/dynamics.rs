@@ -1,7 +1,10 @@
 //! Criterion benchmarks of the biped dynamics: RNEA, mass matrix, Coriolis matrix, Slotine–Li
 //! torque, the 9×3 and the full 9×90 regressor, forward dynamics.
 
-#![allow(missing_docs, reason = "criterion_group! generates an undocumented public function")]
+#![allow(
+    missing_docs,
+    reason = "criterion_group! generates an undocumented public function"
+)]
 
 use std::hint::black_box;
 

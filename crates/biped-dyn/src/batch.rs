@@ -29,13 +29,22 @@ struct Scratch {
     f0: DVector<f64>,
 }
 
-fn check_rows(what: &'static str, data: &[f64], rows: usize, width: usize) -> Result<(), BatchError> {
+fn check_rows(
+    what: &'static str,
+    data: &[f64],
+    rows: usize,
+    width: usize,
+) -> Result<(), BatchError> {
     if data.len() == rows * width {
         Ok(())
     } else {
         Err(BatchError {
             row: 0,
-            source: DynamicsError::DimensionMismatch { what, expected: format!("{rows}x{width}"), got: format!("{} values", data.len()) },
+            source: DynamicsError::DimensionMismatch {
+                what,
+                expected: format!("{rows}x{width}"),
+                got: format!("{} values", data.len()),
+            },
         })
     }
 }
@@ -52,18 +61,30 @@ fn run<const K: usize>(
     if out_width == 0 || out.len() % out_width != 0 {
         return Err(BatchError {
             row: 0,
-            source: DynamicsError::DimensionMismatch { what: "batch output", expected: format!("a multiple of {out_width}"), got: out.len().to_string() },
+            source: DynamicsError::DimensionMismatch {
+                what: "batch output",
+                expected: format!("a multiple of {out_width}"),
+                got: out.len().to_string(),
+            },
         });
     }
     let rows = out.len() / out_width;
     for (name, data) in names.iter().zip(&inputs) {
         check_rows(name, data, rows, NDOF)?;
     }
-    let init = || Scratch { biped: biped.clone(), matrix: DMatrix::zeros(NDOF, NDOF), y: DMatrix::zeros(NDOF, NPARAMS), f0: DVector::zeros(NDOF) };
-    let result = out.par_chunks_mut(out_width).enumerate().try_for_each_init(init, |scratch, (row, chunk)| {
-        let row_inputs = inputs.map(|data| &data[row * NDOF..(row + 1) * NDOF]);
-        op(scratch, row_inputs, chunk).map_err(|source| (row, source))
-    });
+    let init = || Scratch {
+        biped: biped.clone(),
+        matrix: DMatrix::zeros(NDOF, NDOF),
+        y: DMatrix::zeros(NDOF, NPARAMS),
+        f0: DVector::zeros(NDOF),
+    };
+    let result = out.par_chunks_mut(out_width).enumerate().try_for_each_init(
+        init,
+        |scratch, (row, chunk)| {
+            let row_inputs = inputs.map(|data| &data[row * NDOF..(row + 1) * NDOF]);
+            op(scratch, row_inputs, chunk).map_err(|source| (row, source))
+        },
+    );
     result.map_err(|(row, source)| BatchError { row, source })
 }
 
@@ -93,12 +114,24 @@ pub fn mass_matrix_batch(biped: &Biped, q: &[f64], out: &mut [f64]) -> Result<()
 ///
 /// # Errors
 /// [`BatchError`] naming the first bad row.
-pub fn coriolis_matrix_batch(biped: &Biped, q: &[f64], qd: &[f64], out: &mut [f64]) -> Result<(), BatchError> {
-    run(biped, ["q", "qd"], [q, qd], out, NDOF * NDOF, |s, [q, qd], o| {
-        s.biped.coriolis_matrix_into(q, qd, &mut s.matrix)?;
-        write_row_major(&s.matrix, o);
-        Ok(())
-    })
+pub fn coriolis_matrix_batch(
+    biped: &Biped,
+    q: &[f64],
+    qd: &[f64],
+    out: &mut [f64],
+) -> Result<(), BatchError> {
+    run(
+        biped,
+        ["q", "qd"],
+        [q, qd],
+        out,
+        NDOF * NDOF,
+        |s, [q, qd], o| {
+            s.biped.coriolis_matrix_into(q, qd, &mut s.matrix)?;
+            write_row_major(&s.matrix, o);
+            Ok(())
+        },
+    )
 }
 
 /// G(q) for N states → out (N × 9).
@@ -106,42 +139,89 @@ pub fn coriolis_matrix_batch(biped: &Biped, q: &[f64], qd: &[f64], out: &mut [f6
 /// # Errors
 /// [`BatchError`] naming the first bad row.
 pub fn gravity_batch(biped: &Biped, q: &[f64], out: &mut [f64]) -> Result<(), BatchError> {
-    run(biped, ["q"], [q], out, NDOF, |s, [q], o| s.biped.gravity_into(q, o))
+    run(biped, ["q"], [q], out, NDOF, |s, [q], o| {
+        s.biped.gravity_into(q, o)
+    })
 }
 
 /// τ = M q̈ + C q̇ + G for N states → out (N × 9).
 ///
 /// # Errors
 /// [`BatchError`] naming the first bad row.
-pub fn inverse_dynamics_batch(biped: &Biped, q: &[f64], qd: &[f64], qdd: &[f64], out: &mut [f64]) -> Result<(), BatchError> {
-    run(biped, ["q", "qd", "qdd"], [q, qd, qdd], out, NDOF, |s, [q, qd, qdd], o| s.biped.inverse_dynamics_into(q, qd, qdd, o))
+pub fn inverse_dynamics_batch(
+    biped: &Biped,
+    q: &[f64],
+    qd: &[f64],
+    qdd: &[f64],
+    out: &mut [f64],
+) -> Result<(), BatchError> {
+    run(
+        biped,
+        ["q", "qd", "qdd"],
+        [q, qd, qdd],
+        out,
+        NDOF,
+        |s, [q, qd, qdd], o| s.biped.inverse_dynamics_into(q, qd, qdd, o),
+    )
 }
 
 /// q̈ = M⁻¹(τ − C q̇ − G) for N states → out (N × 9).
 ///
 /// # Errors
 /// [`BatchError`] naming the first bad row.
-pub fn forward_dynamics_batch(biped: &Biped, q: &[f64], qd: &[f64], tau: &[f64], out: &mut [f64]) -> Result<(), BatchError> {
-    run(biped, ["q", "qd", "tau"], [q, qd, tau], out, NDOF, |s, [q, qd, tau], o| s.biped.forward_dynamics_into(q, qd, tau, o))
+pub fn forward_dynamics_batch(
+    biped: &Biped,
+    q: &[f64],
+    qd: &[f64],
+    tau: &[f64],
+    out: &mut [f64],
+) -> Result<(), BatchError> {
+    run(
+        biped,
+        ["q", "qd", "tau"],
+        [q, qd, tau],
+        out,
+        NDOF,
+        |s, [q, qd, tau], o| s.biped.forward_dynamics_into(q, qd, tau, o),
+    )
 }
 
 /// Y (9 × 3) for N states → out (N × 9 × 3); f0 ≡ 0 for this robot and is not returned.
 ///
 /// # Errors
 /// [`BatchError`] naming the first bad row.
-pub fn regressor_batch(biped: &Biped, q: &[f64], qd: &[f64], qd_r: &[f64], qdd_r: &[f64], out: &mut [f64]) -> Result<(), BatchError> {
-    run(biped, ["q", "qd", "qd_r", "qdd_r"], [q, qd, qd_r, qdd_r], out, NDOF * NPARAMS, |s, [q, qd, qdr, qddr], o| {
-        s.biped.regressor_into(q, qd, qdr, qddr, &mut s.y, &mut s.f0)?;
-        write_row_major(&s.y, o);
-        Ok(())
-    })
+pub fn regressor_batch(
+    biped: &Biped,
+    q: &[f64],
+    qd: &[f64],
+    qd_r: &[f64],
+    qdd_r: &[f64],
+    out: &mut [f64],
+) -> Result<(), BatchError> {
+    run(
+        biped,
+        ["q", "qd", "qd_r", "qdd_r"],
+        [q, qd, qd_r, qdd_r],
+        out,
+        NDOF * NPARAMS,
+        |s, [q, qd, qdr, qddr], o| {
+            s.biped
+                .regressor_into(q, qd, qdr, qddr, &mut s.y, &mut s.f0)?;
+            write_row_major(&s.y, o);
+            Ok(())
+        },
+    )
 }
 
 /// Swing foot position (world, m) for N states → out (N × 3).
 ///
 /// # Errors
 /// [`BatchError`] naming the first bad row.
-pub fn swing_foot_position_batch(biped: &Biped, q: &[f64], out: &mut [f64]) -> Result<(), BatchError> {
+pub fn swing_foot_position_batch(
+    biped: &Biped,
+    q: &[f64],
+    out: &mut [f64],
+) -> Result<(), BatchError> {
     run(biped, ["q"], [q], out, 3, |s, [q], o| {
         let p = s.biped.swing_foot_position(q)?;
         o.copy_from_slice(p.as_slice());

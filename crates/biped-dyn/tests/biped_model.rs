@@ -177,8 +177,14 @@ fn batches_equal_single_calls_and_name_the_bad_row() {
     let mut r = ChaCha8Rng::seed_from_u64(5);
     let mut b = Biped::new(BipedParams::paper(), Side::Right).expect("biped");
     let rows = 37;
-    let gen_rows = |r: &mut ChaCha8Rng| -> Vec<f64> { (0..rows).flat_map(|_| random_state(r, 1.0)).collect() };
-    let (q, qd, qdr, qddr) = (gen_rows(&mut r), gen_rows(&mut r), gen_rows(&mut r), gen_rows(&mut r));
+    let gen_rows =
+        |r: &mut ChaCha8Rng| -> Vec<f64> { (0..rows).flat_map(|_| random_state(r, 1.0)).collect() };
+    let (q, qd, qdr, qddr) = (
+        gen_rows(&mut r),
+        gen_rows(&mut r),
+        gen_rows(&mut r),
+        gen_rows(&mut r),
+    );
     let mut y_batch = vec![0.0; rows * NDOF * 3];
     regressor_batch(&b, &q, &qd, &qdr, &qddr, &mut y_batch).expect("batch");
     let mut m_batch = vec![0.0; rows * NDOF * NDOF];
@@ -186,14 +192,23 @@ fn batches_equal_single_calls_and_name_the_bad_row() {
     for row in 0..rows {
         let s = |v: &Vec<f64>| v[row * NDOF..(row + 1) * NDOF].to_vec();
         let (mut y, mut f0) = (DMatrix::zeros(NDOF, 3), DVector::zeros(NDOF));
-        b.regressor_into(&s(&q), &s(&qd), &s(&qdr), &s(&qddr), &mut y, &mut f0).expect("Y");
+        b.regressor_into(&s(&q), &s(&qd), &s(&qdr), &s(&qddr), &mut y, &mut f0)
+            .expect("Y");
         let m = mass(&mut b, &s(&q));
         for i in 0..NDOF {
             for c in 0..3 {
-                assert_eq!(y_batch[row * 27 + i * 3 + c], y[(i, c)], "row {row} Y[{i},{c}]");
+                assert_eq!(
+                    y_batch[row * 27 + i * 3 + c],
+                    y[(i, c)],
+                    "row {row} Y[{i},{c}]"
+                );
             }
             for j in 0..NDOF {
-                assert_eq!(m_batch[row * 81 + i * 9 + j], m[(i, j)], "row {row} M[{i},{j}]");
+                assert_eq!(
+                    m_batch[row * 81 + i * 9 + j],
+                    m[(i, j)],
+                    "row {row} M[{i},{j}]"
+                );
             }
         }
     }
