@@ -8,20 +8,24 @@ positive definiteness) are also :class:`ValueError`.
 
 from arcbiped._native import (
     ArcError,
+    Biped,
     InvalidParameterError,
     NonFiniteError,
     NotPositiveDefiniteError,
     ShapeError,
     SimulationError,
     __version__,
+    mirror,
 )
 
 __all__ = [
     "ArcError",
+    "Biped",
     "InvalidParameterError",
     "NonFiniteError",
     "NotPositiveDefiniteError",
     "ShapeError",
     "SimulationError",
     "__version__",
+    "mirror",
 ]

@@ -1,10 +1,13 @@
 """Type stubs of the native core ``arcbiped._native`` (Rust, PyO3)."""
 
+from typing import final
+
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 __all__ = [
     "ArcError",
+    "Biped",
     "InvalidParameterError",
     "NonFiniteError",
     "NotPositiveDefiniteError",
@@ -13,6 +16,7 @@ __all__ = [
     "__version__",
     "check_batch",
     "check_vector",
+    "mirror",
 ]
 
 __version__: str
@@ -40,3 +44,77 @@ def check_vector(name: str, array: ArrayLike, n: int) -> NDArray[np.float64]:
 
 def check_batch(name: str, array: ArrayLike, n: int) -> NDArray[np.float64]:
     """Validates an ``(N, n)`` batch of real vectors and returns it as float64."""
+
+_Array = NDArray[np.float64]
+
+@final
+class Biped:
+    """The paper's 9-DOF fully actuated 3-D biped (Design C), standing on one leg.
+
+    Single-state methods take length-9 vectors; ``*_batch`` methods take (N, 9) arrays.
+    """
+
+    def __new__(cls, masses: ArrayLike | None = None, stance: str = "left") -> Biped: ...
+    @property
+    def ndof(self) -> int:
+        """Number of joints (9)."""
+    @property
+    def beta(self) -> _Array:
+        """The true masses β = [m1, m2, mT] (kg), shape (3,)."""
+    @property
+    def stance(self) -> str:
+        """The stance leg, ``"left"`` or ``"right"``."""
+    @property
+    def joint_names(self) -> list[str]:
+        """The joint names in q order."""
+    def mass_matrix(self, q: ArrayLike) -> _Array:
+        """M(q), shape (9, 9)."""
+    def coriolis_matrix(self, q: ArrayLike, qd: ArrayLike) -> _Array:
+        """C(q, q̇), shape (9, 9), Ṁ − 2C skew-symmetric."""
+    def gravity(self, q: ArrayLike) -> _Array:
+        """G(q), shape (9,)."""
+    def inverse_dynamics(self, q: ArrayLike, qd: ArrayLike, qdd: ArrayLike) -> _Array:
+        """τ = M q̈ + C q̇ + G, shape (9,)."""
+    def forward_dynamics(self, q: ArrayLike, qd: ArrayLike, tau: ArrayLike) -> _Array:
+        """q̈ = M⁻¹(τ − C q̇ − G), shape (9,)."""
+    def slotine_li(self, q: ArrayLike, qd: ArrayLike, qdr: ArrayLike, qddr: ArrayLike) -> _Array:
+        """M q̈_r + C q̇_r + G with the true masses, shape (9,)."""
+    def regressor(
+        self, q: ArrayLike, qd: ArrayLike, qdr: ArrayLike, qddr: ArrayLike
+    ) -> tuple[_Array, _Array]:
+        """(Y (9, 3), f0 (9,)) with M q̈_r + C q̇_r + G = f0 + Y β."""
+    def full_regressor(
+        self, q: ArrayLike, qd: ArrayLike, qdr: ArrayLike, qddr: ArrayLike
+    ) -> _Array:
+        """The regressor in all 90 inertial parameters, shape (9, 90)."""
+    def parameters(self) -> _Array:
+        """The full parameter vector π, shape (90,)."""
+    def kinetic_energy(self, q: ArrayLike, qd: ArrayLike) -> float:
+        """½ q̇ᵀ M q̇ (J)."""
+    def potential_energy(self, q: ArrayLike) -> float:
+        """Potential energy relative to the ground (J)."""
+    def swing_foot_position(self, q: ArrayLike) -> _Array:
+        """Swing foot position, world frame (m), shape (3,)."""
+    def swing_foot_velocity(self, q: ArrayLike, qd: ArrayLike) -> _Array:
+        """Swing foot velocity, world frame (m/s), shape (3,)."""
+    def to_urdf(self) -> str:
+        """A URDF of this robot (joint order = q order)."""
+    def mass_matrix_batch(self, qs: ArrayLike) -> _Array:
+        """M for each row, shape (N, 9, 9)."""
+    def coriolis_matrix_batch(self, qs: ArrayLike, qds: ArrayLike) -> _Array:
+        """C for each row, shape (N, 9, 9)."""
+    def gravity_batch(self, qs: ArrayLike) -> _Array:
+        """G for each row, shape (N, 9)."""
+    def inverse_dynamics_batch(self, qs: ArrayLike, qds: ArrayLike, qdds: ArrayLike) -> _Array:
+        """τ for each row, shape (N, 9)."""
+    def forward_dynamics_batch(self, qs: ArrayLike, qds: ArrayLike, taus: ArrayLike) -> _Array:
+        """q̈ for each row, shape (N, 9)."""
+    def regressor_batch(
+        self, qs: ArrayLike, qds: ArrayLike, qdrs: ArrayLike, qddrs: ArrayLike
+    ) -> _Array:
+        """Y for each row, shape (N, 9, 3)."""
+    def swing_foot_position_batch(self, qs: ArrayLike) -> _Array:
+        """Swing foot position for each row, shape (N, 3)."""
+
+def mirror(q: ArrayLike) -> _Array:
+    """D q with D = diag(−1, −1, 1, 1, 1, −1, −1, 1, 1): the left/right mirror map."""

@@ -4,6 +4,7 @@
 //! [`conv`] the numpy adapters. Each binding only converts (via [`conv`]), calls the core and
 //! maps the error (via [`errors`]); no math lives here.
 
+pub mod biped;
 pub mod conv;
 pub mod errors;
 
@@ -71,5 +72,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     errors::register(m)?;
     m.add_function(wrap_pyfunction!(check_vector, m)?)?;
     m.add_function(wrap_pyfunction!(check_batch, m)?)?;
+    m.add_class::<biped::PyBiped>()?;
+    m.add_function(wrap_pyfunction!(biped::mirror, m)?)?;
     Ok(())
 }
