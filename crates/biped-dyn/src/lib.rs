@@ -5,17 +5,23 @@
 //!   states in parallel, [`to_urdf`] for other tools.
 //! - [`integrator`]: ODE integrators (RK4, DOPRI5 with dense output), event location and the
 //!   `integrate_until` driver that runs the closed loop's continuous phases.
+//! - [`impact`], [`relabel`]: the rigid plastic touchdown impact on the 12-DOF extended model
+//!   and the stance/swing relabeling (MODEL.md §2.2).
 
 pub mod batch;
 mod biped;
+pub mod impact;
 pub mod integrator;
 pub mod model;
 mod params;
+pub mod relabel;
 mod side;
 pub mod timing;
 mod urdf;
 
 pub use biped::{Biped, NDOF, NPARAMS};
+pub use impact::{ImpactOutcome, ImpactValidity, extended_model, impact_map};
 pub use params::{BipedParams, PAPER_MASSES};
+pub use relabel::{NDOF_EXTENDED, relabel_positions, relabel_velocities};
 pub use side::{MIRROR_SIGNS, Side, mirror};
 pub use urdf::to_urdf;
