@@ -16,6 +16,28 @@ pub trait LinearInParameters {
     /// Number of parameters p (length of β).
     fn nparams(&self) -> usize;
 
+    /// Number of discrete modes of a hybrid model (e.g. 2 stance sides of a biped); 1 for a
+    /// plain model.
+    fn nmodes(&self) -> usize {
+        1
+    }
+
+    /// Switches the discrete mode (0-based) whose dynamics [`Self::regressor_into`] evaluates.
+    ///
+    /// # Errors
+    /// [`DynamicsError::InvalidParameter`] when `mode` ≥ [`Self::nmodes`].
+    fn set_mode(&mut self, mode: usize) -> Result<(), DynamicsError> {
+        if mode < self.nmodes() {
+            Ok(())
+        } else {
+            Err(DynamicsError::InvalidParameter {
+                what: "model mode".into(),
+                requirement: "below the number of modes",
+                value: mode as f64,
+            })
+        }
+    }
+
     /// Evaluates the regressor Y (n × p) and the known part f0 (n) so that
     /// M q̈_r + C(q, q̇) q̇_r + G = f0 + Y β.
     ///

@@ -390,6 +390,9 @@ impl<C: Controller> Controller for FlippedAdaptation<C> {
     ) -> Result<(), ControlError> {
         self.0.reset_at_step_start(t, q, qd, reference, state)
     }
+    fn set_mode(&mut self, mode: usize) -> Result<(), ControlError> {
+        self.0.set_mode(mode)
+    }
     fn parameter_estimate(&self, state: &[f64], out: &mut [f64]) -> bool {
         self.0.parameter_estimate(state, out)
     }

@@ -16,6 +16,7 @@ pub mod model;
 mod params;
 pub mod relabel;
 mod side;
+pub mod stance_model;
 pub mod timing;
 mod urdf;
 
@@ -24,4 +25,5 @@ pub use impact::{ImpactOutcome, ImpactValidity, extended_model, impact_map};
 pub use params::{BipedParams, PAPER_MASSES};
 pub use relabel::{NDOF_EXTENDED, relabel_positions, relabel_velocities};
 pub use side::{MIRROR_SIGNS, Side, mirror};
+pub use stance_model::{StanceModel, mode_of};
 pub use urdf::to_urdf;

@@ -65,6 +65,14 @@ pub trait Controller: Send {
         state: &mut [f64],
     ) -> Result<(), ControlError>;
 
+    /// Switches the discrete mode of the controller's model (e.g. the stance side after an
+    /// impact; see [`crate::LinearInParameters::set_mode`]). The simulator calls it before
+    /// [`Controller::reset_at_step_start`].
+    ///
+    /// # Errors
+    /// A [`ControlError`] when the model has no such mode.
+    fn set_mode(&mut self, mode: usize) -> Result<(), ControlError>;
+
     /// Writes the parameter estimate used for planning (β̂_π) into `out` and returns true, or
     /// returns false when the controller holds no estimate of its own.
     fn parameter_estimate(&self, state: &[f64], out: &mut [f64]) -> bool;

@@ -166,6 +166,10 @@ impl<M: LinearInParameters + Send> Controller for IoPd<M> {
 
     /// The nominal parameters β̂0 (the model this law believes, e.g. for planning). False
     /// when `out` does not have length p.
+    fn set_mode(&mut self, mode: usize) -> Result<(), ControlError> {
+        Ok(self.model.set_mode(mode)?)
+    }
+
     fn parameter_estimate(&self, _state: &[f64], out: &mut [f64]) -> bool {
         if out.len() != self.beta_hat0.len() {
             return false;

@@ -150,6 +150,10 @@ impl<C: Controller> Controller for TorqueSaturation<C> {
         self.inner.reset_at_step_start(t, q, qd, reference, state)
     }
 
+    fn set_mode(&mut self, mode: usize) -> Result<(), ControlError> {
+        self.inner.set_mode(mode)
+    }
+
     fn parameter_estimate(&self, state: &[f64], out: &mut [f64]) -> bool {
         self.inner.parameter_estimate(state, out)
     }

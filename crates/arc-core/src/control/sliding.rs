@@ -360,6 +360,10 @@ impl<M: LinearInParameters + Send> Controller for SlidingLaw<M> {
 
     /// β̂_used from the state: π(β̂) for ARC, β̂ for AC, β̂(0) for RC. False when `state` or
     /// `out` has the wrong length or the state is not finite.
+    fn set_mode(&mut self, mode: usize) -> Result<(), ControlError> {
+        Ok(self.model.set_mode(mode)?)
+    }
+
     fn parameter_estimate(&self, state: &[f64], out: &mut [f64]) -> bool {
         if out.len() != self.p || state.len() != self.state_len() {
             return false;
@@ -420,6 +424,9 @@ macro_rules! delegate_controller {
                 state: &mut [f64],
             ) -> Result<(), $crate::control::ControlError> {
                 self.law.reset_at_step_start(t, q, qd, reference, state)
+            }
+            fn set_mode(&mut self, mode: usize) -> Result<(), $crate::control::ControlError> {
+                self.law.set_mode(mode)
             }
             fn parameter_estimate(&self, state: &[f64], out: &mut [f64]) -> bool {
                 self.law.parameter_estimate(state, out)
