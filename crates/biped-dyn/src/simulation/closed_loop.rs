@@ -1,0 +1,216 @@
+//! One continuous phase of the closed loop as an ODE ẋ = f(t, x), x = [q (9); q̇ (9); x_ctrl]:
+//!
+//!   q_d, q̇_d, q̈_d = gait(t);  (q_m, q̇_m) = (q, q̇) + sensor noise(t)
+//!   u, ẋ_ctrl = controller(t, q_m, q̇_m, reference, x_ctrl)       (or held, sampled mode)
+//!   M(q; β) q̈ + C(q, q̇; β) q̇ + G(q; β) + f̃(t, q, q̇) = u         (paper eq. (1), B_u = I)
+//!
+//! with the plant's true masses β. The controller sees only (possibly noisy) measurements
+//! and its own model; f̃ acts on the plant only.
+
+use arc_core::control::uncertainty::{SensorNoise, UnmodeledTerm};
+use arc_core::control::{ControlError, Controller, ReferenceSample};
+use arc_core::DynamicsError;
+use thiserror::Error;
+
+use crate::gait::{Gait, GaitError};
+use crate::integrator::OdeSystem;
+use crate::{Biped, BipedParams, NDOF, Side};
+
+/// Why the right-hand side could not be evaluated.
+#[derive(Debug, Error)]
+pub enum ClosedLoopError {
+    /// The controller failed.
+    #[error("controller: {0}")]
+    Control(#[from] ControlError),
+    /// The reference could not be sampled (e.g. the phase left its allowed range).
+    #[error("reference: {0}")]
+    Gait(#[from] GaitError),
+    /// The plant dynamics failed (non-finite state, singular M).
+    #[error("plant: {0}")]
+    Dynamics(#[from] DynamicsError),
+}
+
+/// The simulated robot: true masses, dynamics of both stance sides, unmodeled term, noise.
+pub struct Plant {
+    params: BipedParams,
+    bipeds: [Biped; 2],
+    unmodeled: Option<Box<dyn UnmodeledTerm>>,
+    noise: Option<SensorNoise>,
+}
+
+impl Plant {
+    /// The plant with true parameters `params`, an optional unmodeled term f̃ (9) and optional
+    /// sensor noise (18 channels: q then q̇).
+    ///
+    /// # Errors
+    /// [`DynamicsError::InvalidParameter`] for invalid parameters; a dimension error when f̃
+    /// is not for 9 joints or the noise does not have 18 channels.
+    pub fn new(params: BipedParams, unmodeled: Option<Box<dyn UnmodeledTerm>>, noise: Option<SensorNoise>) -> Result<Self, DynamicsError> {
+        if let Some(term) = &unmodeled {
+            if term.ndof() != NDOF {
+                return Err(DynamicsError::DimensionMismatch { what: "unmodeled term joints", expected: NDOF.to_string(), got: term.ndof().to_string() });
+            }
+        }
+        if let Some(n) = &noise {
+            if n.channels() != 2 * NDOF {
+                return Err(DynamicsError::DimensionMismatch { what: "sensor noise channels (q then qd)", expected: (2 * NDOF).to_string(), got: n.channels().to_string() });
+            }
+        }
+        Ok(Self { params, bipeds: [Biped::new(params, Side::Left)?, Biped::new(params, Side::Right)?], unmodeled, noise })
+    }
+
+    /// The true parameters.
+    #[must_use]
+    pub fn params(&self) -> &BipedParams {
+        &self.params
+    }
+
+    /// The plant's dynamics for a stance side.
+    pub fn biped(&mut self, side: Side) -> &mut Biped {
+        &mut self.bipeds[crate::mode_of(side)]
+    }
+
+    /// The a-priori bound of ‖f̃‖ (None: no term or an unbounded one).
+    #[must_use]
+    pub fn unmodeled_bound(&self) -> Option<f64> {
+        self.unmodeled.as_ref().map_or(Some(0.0), |t| t.norm_bound())
+    }
+}
+
+/// The torque and controller-state derivative held over a sample period (sampled mode).
+#[derive(Clone, Debug)]
+pub(crate) struct Held {
+    pub(crate) u: [f64; NDOF],
+    pub(crate) state_dot: Vec<f64>,
+}
+
+/// The closed loop of one continuous phase (stance side fixed).
+pub struct ClosedLoop<'a> {
+    plant: &'a mut Plant,
+    controller: &'a mut dyn Controller,
+    gait: &'a Gait,
+    side: Side,
+    held: Option<Held>,
+    // scratch, overwritten by every evaluation
+    pub(crate) q_d: [f64; NDOF],
+    pub(crate) qd_d: [f64; NDOF],
+    pub(crate) qdd_d: [f64; NDOF],
+    pub(crate) u: [f64; NDOF],
+    pub(crate) f_tilde: [f64; NDOF],
+    pub(crate) state_dot: Vec<f64>,
+    measured: [f64; 2 * NDOF],
+    tau: [f64; NDOF],
+}
+
+impl<'a> ClosedLoop<'a> {
+    /// The closed loop for the active step of `gait` (stance side `gait.side()`).
+    pub fn new(plant: &'a mut Plant, controller: &'a mut dyn Controller, gait: &'a Gait) -> Self {
+        let m = controller.state_len();
+        Self {
+            side: gait.side(),
+            plant,
+            controller,
+            gait,
+            held: None,
+            q_d: [0.0; NDOF],
+            qd_d: [0.0; NDOF],
+            qdd_d: [0.0; NDOF],
+            u: [0.0; NDOF],
+            f_tilde: [0.0; NDOF],
+            state_dot: vec![0.0; m],
+            measured: [0.0; 2 * NDOF],
+            tau: [0.0; NDOF],
+        }
+    }
+
+    /// State length 18 + controller state.
+    #[must_use]
+    pub fn state_len(&self) -> usize {
+        2 * NDOF + self.state_dot.len()
+    }
+
+    /// Holds (u, ẋ_ctrl) constant from now on (sampled mode), or releases the hold.
+    pub(crate) fn set_held(&mut self, held: Option<Held>) {
+        self.held = held;
+    }
+
+    /// Evaluates the reference and the controller at (t, x) into the scratch fields
+    /// (q_d, q̇_d, q̈_d, u, ẋ_ctrl), ignoring any hold.
+    ///
+    /// # Errors
+    /// The reference or the controller failed.
+    pub fn evaluate_control(&mut self, t: f64, x: &[f64]) -> Result<(), ClosedLoopError> {
+        self.gait.sample(t, &mut self.q_d, &mut self.qd_d, &mut self.qdd_d)?;
+        let (q, rest) = x.split_at(NDOF);
+        let (qd, xc) = rest.split_at(NDOF);
+        self.measured[..NDOF].copy_from_slice(q);
+        self.measured[NDOF..].copy_from_slice(qd);
+        if let Some(noise) = &self.plant.noise {
+            let mut eta = [0.0; 2 * NDOF];
+            noise.eval(t, &mut eta)?;
+            for (m, e) in self.measured.iter_mut().zip(eta) {
+                *m += e;
+            }
+        }
+        let reference = ReferenceSample { q: &self.q_d, qd: &self.qd_d, qdd: &self.qdd_d };
+        let (q_m, qd_m) = self.measured.split_at(NDOF);
+        self.controller.torque(t, q_m, qd_m, &reference, xc, &mut self.u, &mut self.state_dot)?;
+        Ok(())
+    }
+
+    /// The controller's internal state reset at a step start (t, post-impact x), in place.
+    ///
+    /// # Errors
+    /// The reference or the controller failed.
+    pub(crate) fn reset_controller(&mut self, t: f64, x: &mut [f64]) -> Result<(), ClosedLoopError> {
+        self.gait.sample(t, &mut self.q_d, &mut self.qd_d, &mut self.qdd_d)?;
+        let reference = ReferenceSample { q: &self.q_d, qd: &self.qd_d, qdd: &self.qdd_d };
+        let (q, rest) = x.split_at_mut(NDOF);
+        let (qd, xc) = rest.split_at_mut(NDOF);
+        self.controller.reset_at_step_start(t, q, qd, &reference, xc)?;
+        Ok(())
+    }
+
+    /// The unmodeled term at (t, q, q̇) into the scratch field `f_tilde`.
+    ///
+    /// # Errors
+    /// The term failed (bad sizes or non-finite state).
+    pub(crate) fn evaluate_unmodeled(&mut self, t: f64, q: &[f64], qd: &[f64]) -> Result<(), ClosedLoopError> {
+        match &mut self.plant.unmodeled {
+            Some(term) => term.eval(t, q, qd, &mut self.f_tilde)?,
+            None => self.f_tilde = [0.0; NDOF],
+        }
+        Ok(())
+    }
+}
+
+impl OdeSystem for ClosedLoop<'_> {
+    type Error = ClosedLoopError;
+
+    fn dim(&self) -> usize {
+        self.state_len()
+    }
+
+    fn rhs(&mut self, t: f64, x: &[f64], dx: &mut [f64]) -> Result<(), ClosedLoopError> {
+        match &self.held {
+            None => self.evaluate_control(t, x)?,
+            Some(held) => {
+                self.u = held.u;
+                self.state_dot.copy_from_slice(&held.state_dot);
+            }
+        }
+        let (q, rest) = x.split_at(NDOF);
+        let (qd, _) = rest.split_at(NDOF);
+        self.evaluate_unmodeled(t, q, qd)?;
+        // plant: M q̈ + C q̇ + G = u − f̃
+        for i in 0..NDOF {
+            self.tau[i] = self.u[i] - self.f_tilde[i];
+        }
+        let (dq, rest) = dx.split_at_mut(NDOF);
+        let (dqd, dxc) = rest.split_at_mut(NDOF);
+        dq.copy_from_slice(qd);
+        self.plant.bipeds[crate::mode_of(self.side)].forward_dynamics_into(q, qd, &self.tau, dqd)?;
+        dxc.copy_from_slice(&self.state_dot);
+        Ok(())
+    }
+}

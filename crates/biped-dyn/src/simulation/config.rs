@@ -1,0 +1,150 @@
+//! What a simulation run does: number of steps, integrator and tolerance, control timing,
+//! the limits that declare a failure, and the initial tracking error (MODEL.md §3.2, §4.2).
+
+use crate::NDOF;
+use crate::integrator::{Dopri5Options, Method};
+
+/// The integrator of the continuous phases (the result states it; see docs/work-precision.md).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum IntegratorChoice {
+    /// Adaptive Dormand–Prince 5(4), mixed tolerance |err_i| ≤ atol + rtol |x_i|.
+    Dopri5 {
+        /// Relative tolerance.
+        rtol: f64,
+        /// Absolute tolerance.
+        atol: f64,
+    },
+    /// Classic fixed-step RK4.
+    Rk4 {
+        /// Step (s).
+        dt: f64,
+    },
+}
+
+impl Default for IntegratorChoice {
+    fn default() -> Self {
+        IntegratorChoice::Dopri5 { rtol: 1e-8, atol: 1e-10 }
+    }
+}
+
+impl IntegratorChoice {
+    /// The driver's method.
+    #[must_use]
+    pub fn method(&self) -> Method {
+        match *self {
+            IntegratorChoice::Dopri5 { rtol, atol } => Method::Dopri5(Dopri5Options {
+                rtol,
+                atol: crate::integrator::Atol::Scalar(atol),
+                ..Dopri5Options::default()
+            }),
+            IntegratorChoice::Rk4 { dt } => Method::Rk4 { dt },
+        }
+    }
+
+    /// A one-line description for reports, e.g. "DOPRI5 rtol=1e-8 atol=1e-10".
+    #[must_use]
+    pub fn describe(&self) -> String {
+        match *self {
+            IntegratorChoice::Dopri5 { rtol, atol } => format!("DOPRI5 rtol={rtol:e} atol={atol:e}"),
+            IntegratorChoice::Rk4 { dt } => format!("RK4 dt={dt:e} s"),
+        }
+    }
+
+    /// The same method refined for a convergence check: a tenth of the tolerances (DOPRI5) or
+    /// half the step (RK4).
+    #[must_use]
+    pub fn refined(&self) -> IntegratorChoice {
+        match *self {
+            IntegratorChoice::Dopri5 { rtol, atol } => IntegratorChoice::Dopri5 { rtol: rtol * 0.1, atol: atol * 0.1 },
+            IntegratorChoice::Rk4 { dt } => IntegratorChoice::Rk4 { dt: dt * 0.5 },
+        }
+    }
+}
+
+/// When the controller is evaluated.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum ControlTiming {
+    /// Inside the ODE at every evaluation, as in the paper.
+    Continuous,
+    /// Sampled at a fixed period with a zero-order hold on the torque; the controller's own
+    /// state advances by its derivative held over the period (forward Euler). Samples restart
+    /// at every impact, where the controller is evaluated at once (event-triggered update).
+    Sampled {
+        /// Sample period (s), e.g. 1e-3 for 1 kHz.
+        period: f64,
+    },
+}
+
+/// The limits beyond which a run is a failure (MODEL.md §3.2 and issue text).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FailureLimits {
+    /// The robot has fallen when the stance hip drops below this height (m). Default 0.30.
+    pub min_hip_height: f64,
+    /// The swing foot scuffs when it is this far below the ground before the touchdown guard
+    /// is armed (m). Default 0.005.
+    pub scuff_depth: f64,
+    /// A step is too short when it lasts less than this fraction of T_s. Default 0.5.
+    pub min_step_fraction: f64,
+}
+
+impl Default for FailureLimits {
+    fn default() -> Self {
+        Self { min_hip_height: 0.30, scuff_depth: 0.005, min_step_fraction: 0.5 }
+    }
+}
+
+/// The start of a run: phase s0 of step 1 and the error added to the reference there.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct InitialCondition {
+    /// s0: the run starts at t0 = s0·T_s (the swing foot is on the ground at s = 0, so an
+    /// offset there may put it below ground; MODEL.md §3.2). Default 0.15.
+    pub start_phase: f64,
+    /// q(t0) − q_d(t0) (rad, 9). Default 0.2 on every joint (paper §V, sign [D]).
+    pub position_error: [f64; NDOF],
+    /// q̇(t0) − q̇_d(t0) (rad/s, 9). Default 0.3 on every joint.
+    pub velocity_error: [f64; NDOF],
+}
+
+impl Default for InitialCondition {
+    fn default() -> Self {
+        Self { start_phase: 0.15, position_error: [0.2; NDOF], velocity_error: [0.3; NDOF] }
+    }
+}
+
+impl InitialCondition {
+    /// Start exactly on the reference at phase `start_phase`.
+    #[must_use]
+    pub fn on_reference(start_phase: f64) -> Self {
+        Self { start_phase, position_error: [0.0; NDOF], velocity_error: [0.0; NDOF] }
+    }
+}
+
+/// Everything about a run except the robot, gait and controller objects.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SimulationConfig {
+    /// Steps to complete (impacts to reach).
+    pub steps: usize,
+    /// Integrator of the continuous phases.
+    pub integrator: IntegratorChoice,
+    /// When the controller runs.
+    pub timing: ControlTiming,
+    /// Period of the recorded samples (s). Default 1e-3.
+    pub record_period: f64,
+    /// Failure limits.
+    pub limits: FailureLimits,
+    /// Initial condition.
+    pub initial: InitialCondition,
+}
+
+impl Default for SimulationConfig {
+    fn default() -> Self {
+        Self {
+            steps: 3,
+            integrator: IntegratorChoice::default(),
+            timing: ControlTiming::Continuous,
+            record_period: 1e-3,
+            limits: FailureLimits::default(),
+            initial: InitialCondition::default(),
+        }
+    }
+}

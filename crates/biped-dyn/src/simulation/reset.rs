@@ -1,0 +1,34 @@
+//! The reset map Δ as the gait planner uses it: the real rigid impact map and relabeling
+//! (MODEL.md §2.2) of a robot with the *estimated* masses, so the replanned reference respects
+//! the estimated reset map (Δ_z(τ_{k+1}, 0, β̂_π) = 0, MODEL.md §3.2).
+
+use arc_core::DynamicsError;
+
+use crate::gait::ResetMap;
+use crate::{BipedParams, NDOF, NPARAMS, Side, impact_map, relabel_positions};
+
+/// Δ with the geometry of `params` and the masses the planner supplies.
+#[derive(Clone, Copy, Debug)]
+pub struct ImpactReset {
+    params: BipedParams,
+}
+
+impl ImpactReset {
+    /// The reset map of robots with the geometry of `params`.
+    #[must_use]
+    pub fn new(params: BipedParams) -> Self {
+        Self { params }
+    }
+}
+
+impl ResetMap for ImpactReset {
+    type Error = DynamicsError;
+
+    fn positions(&mut self, side: Side, q_minus: &[f64; NDOF]) -> Result<[f64; NDOF], DynamicsError> {
+        relabel_positions(&self.params, side, q_minus)
+    }
+
+    fn velocities(&mut self, side: Side, masses: [f64; NPARAMS], q_minus: &[f64; NDOF], qd_minus: &[f64; NDOF]) -> Result<[f64; NDOF], DynamicsError> {
+        Ok(impact_map(&self.params.with_masses(masses), side, q_minus, qd_minus)?.qd_plus)
+    }
+}
