@@ -2,6 +2,7 @@
 //! of §1.4) and its hybrid walking simulation. Conventions: `docs/conventions.md`.
 
 mod biped;
+pub mod gait;
 pub mod model;
 mod params;
 mod side;
