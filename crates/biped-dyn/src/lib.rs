@@ -7,15 +7,20 @@
 //!   `integrate_until` driver that runs the closed loop's continuous phases.
 //! - [`impact`], [`relabel`]: the rigid plastic touchdown impact on the 12-DOF extended model
 //!   and the stance/swing relabeling (MODEL.md §2.2).
+//! - [`gait`]: the reference gait (task-space plan, IK, per-step Bezier polynomials with
+//!   reset-consistent first coefficients, MODEL.md §3.2).
+//! - [`simulation`]: the hybrid closed loop and [`simulation::simulate`].
 
 pub mod batch;
 mod biped;
+pub mod gait;
 pub mod impact;
 pub mod integrator;
 pub mod model;
 mod params;
 pub mod relabel;
 mod side;
+pub mod simulation;
 pub mod stance_model;
 pub mod timing;
 mod urdf;

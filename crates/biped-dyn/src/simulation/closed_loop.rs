@@ -123,6 +123,25 @@ impl<'a> ClosedLoop<'a> {
         }
     }
 
+    /// The stance side of this phase.
+    #[must_use]
+    pub fn side(&self) -> Side {
+        self.side
+    }
+
+    /// The phase s of the active step at time t.
+    #[must_use]
+    pub fn phase(&self, t: f64) -> f64 {
+        self.gait.phase(t)
+    }
+
+    /// The controller's parameter estimate β̂_π in state x (None if it holds none).
+    #[must_use]
+    pub fn parameter_estimate(&self, x: &[f64]) -> Option<[f64; crate::NPARAMS]> {
+        let mut b = [0.0; crate::NPARAMS];
+        self.controller.parameter_estimate(&x[2 * NDOF..], &mut b).then_some(b)
+    }
+
     /// State length 18 + controller state.
     #[must_use]
     pub fn state_len(&self) -> usize {
