@@ -77,3 +77,48 @@ pub trait Controller: Send {
     /// returns false when the controller holds no estimate of its own.
     fn parameter_estimate(&self, state: &[f64], out: &mut [f64]) -> bool;
 }
+
+/// A boxed controller is a controller (so wrappers such as torque saturation compose with
+/// `Box<dyn Controller>`).
+impl<C: Controller + ?Sized> Controller for Box<C> {
+    fn name(&self) -> &str {
+        (**self).name()
+    }
+    fn ndof(&self) -> usize {
+        (**self).ndof()
+    }
+    fn state_len(&self) -> usize {
+        (**self).state_len()
+    }
+    fn initial_state(&self, state: &mut [f64]) {
+        (**self).initial_state(state);
+    }
+    fn torque(
+        &mut self,
+        t: f64,
+        q: &[f64],
+        qd: &[f64],
+        reference: &ReferenceSample<'_>,
+        state: &[f64],
+        u: &mut [f64],
+        state_dot: &mut [f64],
+    ) -> Result<(), ControlError> {
+        (**self).torque(t, q, qd, reference, state, u, state_dot)
+    }
+    fn reset_at_step_start(
+        &mut self,
+        t: f64,
+        q: &[f64],
+        qd: &[f64],
+        reference: &ReferenceSample<'_>,
+        state: &mut [f64],
+    ) -> Result<(), ControlError> {
+        (**self).reset_at_step_start(t, q, qd, reference, state)
+    }
+    fn set_mode(&mut self, mode: usize) -> Result<(), ControlError> {
+        (**self).set_mode(mode)
+    }
+    fn parameter_estimate(&self, state: &[f64], out: &mut [f64]) -> bool {
+        (**self).parameter_estimate(state, out)
+    }
+}

@@ -7,9 +7,9 @@
 //! with the plant's true masses β. The controller sees only (possibly noisy) measurements
 //! and its own model; f̃ acts on the plant only.
 
+use arc_core::DynamicsError;
 use arc_core::control::uncertainty::{SensorNoise, UnmodeledTerm};
 use arc_core::control::{ControlError, Controller, ReferenceSample};
-use arc_core::DynamicsError;
 use thiserror::Error;
 
 use crate::gait::{Gait, GaitError};
@@ -45,18 +45,38 @@ impl Plant {
     /// # Errors
     /// [`DynamicsError::InvalidParameter`] for invalid parameters; a dimension error when f̃
     /// is not for 9 joints or the noise does not have 18 channels.
-    pub fn new(params: BipedParams, unmodeled: Option<Box<dyn UnmodeledTerm>>, noise: Option<SensorNoise>) -> Result<Self, DynamicsError> {
+    pub fn new(
+        params: BipedParams,
+        unmodeled: Option<Box<dyn UnmodeledTerm>>,
+        noise: Option<SensorNoise>,
+    ) -> Result<Self, DynamicsError> {
         if let Some(term) = &unmodeled {
             if term.ndof() != NDOF {
-                return Err(DynamicsError::DimensionMismatch { what: "unmodeled term joints", expected: NDOF.to_string(), got: term.ndof().to_string() });
+                return Err(DynamicsError::DimensionMismatch {
+                    what: "unmodeled term joints",
+                    expected: NDOF.to_string(),
+                    got: term.ndof().to_string(),
+                });
             }
         }
         if let Some(n) = &noise {
             if n.channels() != 2 * NDOF {
-                return Err(DynamicsError::DimensionMismatch { what: "sensor noise channels (q then qd)", expected: (2 * NDOF).to_string(), got: n.channels().to_string() });
+                return Err(DynamicsError::DimensionMismatch {
+                    what: "sensor noise channels (q then qd)",
+                    expected: (2 * NDOF).to_string(),
+                    got: n.channels().to_string(),
+                });
             }
         }
-        Ok(Self { params, bipeds: [Biped::new(params, Side::Left)?, Biped::new(params, Side::Right)?], unmodeled, noise })
+        Ok(Self {
+            params,
+            bipeds: [
+                Biped::new(params, Side::Left)?,
+                Biped::new(params, Side::Right)?,
+            ],
+            unmodeled,
+            noise,
+        })
     }
 
     /// The true parameters.
@@ -73,7 +93,9 @@ impl Plant {
     /// The a-priori bound of ‖f̃‖ (None: no term or an unbounded one).
     #[must_use]
     pub fn unmodeled_bound(&self) -> Option<f64> {
-        self.unmodeled.as_ref().map_or(Some(0.0), |t| t.norm_bound())
+        self.unmodeled
+            .as_ref()
+            .map_or(Some(0.0), |t| t.norm_bound())
     }
 }
 
@@ -139,7 +161,9 @@ impl<'a> ClosedLoop<'a> {
     #[must_use]
     pub fn parameter_estimate(&self, x: &[f64]) -> Option<[f64; crate::NPARAMS]> {
         let mut b = [0.0; crate::NPARAMS];
-        self.controller.parameter_estimate(&x[2 * NDOF..], &mut b).then_some(b)
+        self.controller
+            .parameter_estimate(&x[2 * NDOF..], &mut b)
+            .then_some(b)
     }
 
     /// State length 18 + controller state.
@@ -159,7 +183,8 @@ impl<'a> ClosedLoop<'a> {
     /// # Errors
     /// The reference or the controller failed.
     pub fn evaluate_control(&mut self, t: f64, x: &[f64]) -> Result<(), ClosedLoopError> {
-        self.gait.sample(t, &mut self.q_d, &mut self.qd_d, &mut self.qdd_d)?;
+        self.gait
+            .sample(t, &mut self.q_d, &mut self.qd_d, &mut self.qdd_d)?;
         let (q, rest) = x.split_at(NDOF);
         let (qd, xc) = rest.split_at(NDOF);
         self.measured[..NDOF].copy_from_slice(q);
@@ -171,9 +196,21 @@ impl<'a> ClosedLoop<'a> {
                 *m += e;
             }
         }
-        let reference = ReferenceSample { q: &self.q_d, qd: &self.qd_d, qdd: &self.qdd_d };
+        let reference = ReferenceSample {
+            q: &self.q_d,
+            qd: &self.qd_d,
+            qdd: &self.qdd_d,
+        };
         let (q_m, qd_m) = self.measured.split_at(NDOF);
-        self.controller.torque(t, q_m, qd_m, &reference, xc, &mut self.u, &mut self.state_dot)?;
+        self.controller.torque(
+            t,
+            q_m,
+            qd_m,
+            &reference,
+            xc,
+            &mut self.u,
+            &mut self.state_dot,
+        )?;
         Ok(())
     }
 
@@ -181,12 +218,22 @@ impl<'a> ClosedLoop<'a> {
     ///
     /// # Errors
     /// The reference or the controller failed.
-    pub(crate) fn reset_controller(&mut self, t: f64, x: &mut [f64]) -> Result<(), ClosedLoopError> {
-        self.gait.sample(t, &mut self.q_d, &mut self.qd_d, &mut self.qdd_d)?;
-        let reference = ReferenceSample { q: &self.q_d, qd: &self.qd_d, qdd: &self.qdd_d };
+    pub(crate) fn reset_controller(
+        &mut self,
+        t: f64,
+        x: &mut [f64],
+    ) -> Result<(), ClosedLoopError> {
+        self.gait
+            .sample(t, &mut self.q_d, &mut self.qd_d, &mut self.qdd_d)?;
+        let reference = ReferenceSample {
+            q: &self.q_d,
+            qd: &self.qd_d,
+            qdd: &self.qdd_d,
+        };
         let (q, rest) = x.split_at_mut(NDOF);
         let (qd, xc) = rest.split_at_mut(NDOF);
-        self.controller.reset_at_step_start(t, q, qd, &reference, xc)?;
+        self.controller
+            .reset_at_step_start(t, q, qd, &reference, xc)?;
         Ok(())
     }
 
@@ -194,7 +241,12 @@ impl<'a> ClosedLoop<'a> {
     ///
     /// # Errors
     /// The term failed (bad sizes or non-finite state).
-    pub(crate) fn evaluate_unmodeled(&mut self, t: f64, q: &[f64], qd: &[f64]) -> Result<(), ClosedLoopError> {
+    pub(crate) fn evaluate_unmodeled(
+        &mut self,
+        t: f64,
+        q: &[f64],
+        qd: &[f64],
+    ) -> Result<(), ClosedLoopError> {
         match &mut self.plant.unmodeled {
             Some(term) => term.eval(t, q, qd, &mut self.f_tilde)?,
             None => self.f_tilde = [0.0; NDOF],
@@ -228,7 +280,8 @@ impl OdeSystem for ClosedLoop<'_> {
         let (dq, rest) = dx.split_at_mut(NDOF);
         let (dqd, dxc) = rest.split_at_mut(NDOF);
         dq.copy_from_slice(qd);
-        self.plant.bipeds[crate::mode_of(self.side)].forward_dynamics_into(q, qd, &self.tau, dqd)?;
+        self.plant.bipeds[crate::mode_of(self.side)]
+            .forward_dynamics_into(q, qd, &self.tau, dqd)?;
         dxc.copy_from_slice(&self.state_dot);
         Ok(())
     }

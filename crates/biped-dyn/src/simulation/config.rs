@@ -23,7 +23,10 @@ pub enum IntegratorChoice {
 
 impl Default for IntegratorChoice {
     fn default() -> Self {
-        IntegratorChoice::Dopri5 { rtol: 1e-8, atol: 1e-10 }
+        IntegratorChoice::Dopri5 {
+            rtol: 1e-8,
+            atol: 1e-10,
+        }
     }
 }
 
@@ -45,7 +48,9 @@ impl IntegratorChoice {
     #[must_use]
     pub fn describe(&self) -> String {
         match *self {
-            IntegratorChoice::Dopri5 { rtol, atol } => format!("DOPRI5 rtol={rtol:e} atol={atol:e}"),
+            IntegratorChoice::Dopri5 { rtol, atol } => {
+                format!("DOPRI5 rtol={rtol:e} atol={atol:e}")
+            }
             IntegratorChoice::Rk4 { dt } => format!("RK4 dt={dt:e} s"),
         }
     }
@@ -55,7 +60,10 @@ impl IntegratorChoice {
     #[must_use]
     pub fn refined(&self) -> IntegratorChoice {
         match *self {
-            IntegratorChoice::Dopri5 { rtol, atol } => IntegratorChoice::Dopri5 { rtol: rtol * 0.1, atol: atol * 0.1 },
+            IntegratorChoice::Dopri5 { rtol, atol } => IntegratorChoice::Dopri5 {
+                rtol: rtol * 0.1,
+                atol: atol * 0.1,
+            },
             IntegratorChoice::Rk4 { dt } => IntegratorChoice::Rk4 { dt: dt * 0.5 },
         }
     }
@@ -89,7 +97,11 @@ pub struct FailureLimits {
 
 impl Default for FailureLimits {
     fn default() -> Self {
-        Self { min_hip_height: 0.30, scuff_depth: 0.005, min_step_fraction: 0.5 }
+        Self {
+            min_hip_height: 0.30,
+            scuff_depth: 0.005,
+            min_step_fraction: 0.5,
+        }
     }
 }
 
@@ -107,7 +119,11 @@ pub struct InitialCondition {
 
 impl Default for InitialCondition {
     fn default() -> Self {
-        Self { start_phase: 0.15, position_error: [0.2; NDOF], velocity_error: [0.3; NDOF] }
+        Self {
+            start_phase: 0.15,
+            position_error: [0.2; NDOF],
+            velocity_error: [0.3; NDOF],
+        }
     }
 }
 
@@ -115,7 +131,11 @@ impl InitialCondition {
     /// Start exactly on the reference at phase `start_phase`.
     #[must_use]
     pub fn on_reference(start_phase: f64) -> Self {
-        Self { start_phase, position_error: [0.0; NDOF], velocity_error: [0.0; NDOF] }
+        Self {
+            start_phase,
+            position_error: [0.0; NDOF],
+            velocity_error: [0.0; NDOF],
+        }
     }
 }
 

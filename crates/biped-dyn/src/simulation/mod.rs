@@ -10,15 +10,20 @@
 //! - [`reset`]: the reset map the gait planner uses (the real impact map with estimated masses).
 //! - [`outcome`]: how a run ended ([`Outcome`]) and the per-step records.
 //! - [`run`]: [`simulate`], the step loop.
+//! - [`setup`]: a whole experiment as plain data ([`Setup`], [`Setup::paper`]) and its run.
 
 pub mod closed_loop;
 pub mod config;
 pub mod outcome;
 pub mod reset;
 pub mod run;
+pub mod setup;
 
 pub use closed_loop::{ClosedLoop, ClosedLoopError, Plant};
-pub use config::{ControlTiming, FailureLimits, InitialCondition, IntegratorChoice, SimulationConfig};
+pub use config::{
+    ControlTiming, FailureLimits, InitialCondition, IntegratorChoice, SimulationConfig,
+};
 pub use outcome::{FailureKind, Outcome, SimulationFailure, SimulationResult, StepRecord};
 pub use reset::ImpactReset;
-pub use run::simulate;
+pub use run::{SimulationSetupError, simulate};
+pub use setup::{ControllerCase, ControllerSpec, NoiseSpec, Setup, SetupError, UnmodeledSpec};

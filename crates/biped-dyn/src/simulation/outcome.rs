@@ -1,8 +1,8 @@
 //! How a run ended and what it recorded. A failure is a result, never a panic or an exception
 //! in the middle of a batch: it says what happened, when, and in what state.
 
-use crate::{NDOF, Side};
 use crate::integrator::Stats;
+use crate::{NDOF, Side};
 
 /// What went wrong.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]

@@ -24,11 +24,21 @@ impl ImpactReset {
 impl ResetMap for ImpactReset {
     type Error = DynamicsError;
 
-    fn positions(&mut self, side: Side, q_minus: &[f64; NDOF]) -> Result<[f64; NDOF], DynamicsError> {
+    fn positions(
+        &mut self,
+        side: Side,
+        q_minus: &[f64; NDOF],
+    ) -> Result<[f64; NDOF], DynamicsError> {
         relabel_positions(&self.params, side, q_minus)
     }
 
-    fn velocities(&mut self, side: Side, masses: [f64; NPARAMS], q_minus: &[f64; NDOF], qd_minus: &[f64; NDOF]) -> Result<[f64; NDOF], DynamicsError> {
+    fn velocities(
+        &mut self,
+        side: Side,
+        masses: [f64; NPARAMS],
+        q_minus: &[f64; NDOF],
+        qd_minus: &[f64; NDOF],
+    ) -> Result<[f64; NDOF], DynamicsError> {
         Ok(impact_map(&self.params.with_masses(masses), side, q_minus, qd_minus)?.qd_plus)
     }
 }

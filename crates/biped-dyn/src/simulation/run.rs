@@ -9,7 +9,8 @@
 //! - fall: stance hip height = `FailureLimits::min_hip_height`;
 //! - scuff: z_sw = −`FailureLimits::scuff_depth` (before arming; afterwards touchdown fires
 //!   first);
-//! and the phase ends without touchdown at the end of the allowed phase range (step too long).
+//!
+//! The phase ends without touchdown at the end of the allowed phase range (step too long).
 
 use arc_core::control::Controller;
 use nalgebra::Vector3;
@@ -21,11 +22,11 @@ use super::outcome::{FailureKind, Outcome, SimulationFailure, SimulationResult, 
 use super::reset::ImpactReset;
 use crate::gait::Gait;
 use crate::integrator::{
-    Arming, Direction, Event, Failure, IntegrateOptions, Outcome as PhaseOutcome, Recorder, Sampling, Stats,
-    integrate_until_observed,
+    Arming, Direction, Event, Failure, IntegrateOptions, Outcome as PhaseOutcome, Recorder,
+    Sampling, Stats, integrate_until_observed,
 };
 use crate::model::body;
-use crate::{NDOF, NPARAMS, Side, impact_map, mode_of};
+use crate::{NDOF, NPARAMS, impact_map, mode_of};
 
 /// A configuration that cannot be run (an input error, raised before anything is simulated).
 #[derive(Debug, Clone, PartialEq, Error)]
@@ -45,16 +46,49 @@ pub enum SimulationSetupError {
     ControllerSize(usize),
 }
 
-fn check_setting(what: &'static str, value: f64, ok: bool, requirement: &'static str) -> Result<(), SimulationSetupError> {
-    if ok && value.is_finite() { Ok(()) } else { Err(SimulationSetupError::InvalidSetting { what, value, requirement }) }
+fn check_setting(
+    what: &'static str,
+    value: f64,
+    ok: bool,
+    requirement: &'static str,
+) -> Result<(), SimulationSetupError> {
+    if ok && value.is_finite() {
+        Ok(())
+    } else {
+        Err(SimulationSetupError::InvalidSetting {
+            what,
+            value,
+            requirement,
+        })
+    }
 }
 
 fn validate(config: &SimulationConfig) -> Result<(), SimulationSetupError> {
-    check_setting("steps", config.steps as f64, config.steps >= 1, "at least 1")?;
-    check_setting("record_period", config.record_period, config.record_period > 0.0, "positive (s)")?;
+    check_setting(
+        "steps",
+        config.steps as f64,
+        config.steps >= 1,
+        "at least 1",
+    )?;
+    check_setting(
+        "record_period",
+        config.record_period,
+        config.record_period > 0.0,
+        "positive (s)",
+    )?;
     let s0 = config.initial.start_phase;
-    check_setting("initial.start_phase", s0, (0.0..1.0).contains(&s0), "in [0, 1)")?;
-    for v in config.initial.position_error.iter().chain(&config.initial.velocity_error) {
+    check_setting(
+        "initial.start_phase",
+        s0,
+        (0.0..1.0).contains(&s0),
+        "in [0, 1)",
+    )?;
+    for v in config
+        .initial
+        .position_error
+        .iter()
+        .chain(&config.initial.velocity_error)
+    {
         check_setting("initial error", *v, true, "finite")?;
     }
     match config.integrator {
@@ -68,9 +102,24 @@ fn validate(config: &SimulationConfig) -> Result<(), SimulationSetupError> {
         check_setting("control period", period, period > 0.0, "positive (s)")?;
     }
     let l = &config.limits;
-    check_setting("min_hip_height", l.min_hip_height, l.min_hip_height >= 0.0, "non-negative (m)")?;
-    check_setting("scuff_depth", l.scuff_depth, l.scuff_depth > 0.0, "positive (m)")?;
-    check_setting("min_step_fraction", l.min_step_fraction, (0.0..1.0).contains(&l.min_step_fraction), "in [0, 1)")?;
+    check_setting(
+        "min_hip_height",
+        l.min_hip_height,
+        l.min_hip_height >= 0.0,
+        "non-negative (m)",
+    )?;
+    check_setting(
+        "scuff_depth",
+        l.scuff_depth,
+        l.scuff_depth > 0.0,
+        "positive (m)",
+    )?;
+    check_setting(
+        "min_step_fraction",
+        l.min_step_fraction,
+        (0.0..1.0).contains(&l.min_step_fraction),
+        "in [0, 1)",
+    )?;
     Ok(())
 }
 
@@ -81,7 +130,15 @@ struct Log {
 }
 
 impl Log {
-    fn push(&mut self, cl: &mut ClosedLoop<'_>, t: f64, x: &[f64], held: Option<&[f64; NDOF]>, side: Side, step: usize, controller_beta: Option<[f64; NPARAMS]>) -> Result<(), super::ClosedLoopError> {
+    fn push(
+        &mut self,
+        cl: &mut ClosedLoop<'_>,
+        t: f64,
+        x: &[f64],
+        held: Option<&[f64; NDOF]>,
+        step: usize,
+    ) -> Result<(), super::ClosedLoopError> {
+        let (side, controller_beta) = (cl.side(), cl.parameter_estimate(x));
         cl.evaluate_control(t, x)?;
         let (q, rest) = x.split_at(NDOF);
         let (qd, xc) = rest.split_at(NDOF);
@@ -94,8 +151,10 @@ impl Log {
         r.qd_des.extend_from_slice(&cl.qd_d);
         r.u.extend_from_slice(held.unwrap_or(&cl.u));
         r.controller_state.extend_from_slice(&xc[..self.ctrl_len]);
-        r.beta_hat.extend_from_slice(&controller_beta.unwrap_or([f64::NAN; NPARAMS]));
-        r.unmodeled_norm.push(cl.f_tilde.iter().map(|f| f * f).sum::<f64>().sqrt());
+        r.beta_hat
+            .extend_from_slice(&controller_beta.unwrap_or([f64::NAN; NPARAMS]));
+        r.unmodeled_norm
+            .push(cl.f_tilde.iter().map(|f| f * f).sum::<f64>().sqrt());
         r.side.push(side);
         r.step.push(step);
         Ok(())
@@ -110,9 +169,22 @@ fn state_parts(x: &[f64]) -> ([f64; NDOF], [f64; NDOF]) {
     (q, qd)
 }
 
-fn failure(kind: FailureKind, t: f64, step: usize, x: &[f64], message: impl Into<String>) -> Outcome {
+fn failure(
+    kind: FailureKind,
+    t: f64,
+    step: usize,
+    x: &[f64],
+    message: impl Into<String>,
+) -> Outcome {
     let (q, qd) = state_parts(x);
-    Outcome::Failed(SimulationFailure { kind, t, step, q, qd, message: message.into() })
+    Outcome::Failed(SimulationFailure {
+        kind,
+        t,
+        step,
+        q,
+        qd,
+        message: message.into(),
+    })
 }
 
 fn add_stats(total: &mut Stats, s: &Stats) {
@@ -126,7 +198,10 @@ fn add_stats(total: &mut Stats, s: &Stats) {
 fn grid(from: f64, to: f64, period: f64) -> Vec<f64> {
     let first = (from / period).ceil() as i64;
     let last = (to / period).ceil() as i64;
-    (first..last).map(|k| k as f64 * period).filter(|t| *t >= from && *t < to).collect()
+    (first..last)
+        .map(|k| k as f64 * period)
+        .filter(|t| *t >= from && *t < to)
+        .collect()
 }
 
 /// How one integration segment ended.
@@ -183,8 +258,10 @@ pub fn simulate(
     Ok(log.result)
 }
 
-
-#[allow(clippy::too_many_lines, reason = "the step loop reads best as one sequence of phases")]
+#[allow(
+    clippy::too_many_lines,
+    reason = "the step loop reads best as one sequence of phases"
+)]
 fn run_steps(
     plant: &mut Plant,
     controller: &mut dyn Controller,
@@ -201,7 +278,13 @@ fn run_steps(
     {
         let (mut q_d, mut qd_d, mut qdd_d) = ([0.0; NDOF], [0.0; NDOF], [0.0; NDOF]);
         if let Err(e) = gait.sample(t0, &mut q_d, &mut qd_d, &mut qdd_d) {
-            return failure(FailureKind::ModelFailure, t0, 1, &x, format!("reference at t0: {e}"));
+            return failure(
+                FailureKind::ModelFailure,
+                t0,
+                1,
+                &x,
+                format!("reference at t0: {e}"),
+            );
         }
         for i in 0..NDOF {
             x[i] = q_d[i] + config.initial.position_error[i];
@@ -213,9 +296,18 @@ fn run_steps(
     for k in 1..=config.steps {
         let side = gait.side();
         if let Err(e) = controller.set_mode(mode_of(side)) {
-            return failure(FailureKind::ModelFailure, t, k, &x, format!("controller mode: {e}"));
+            return failure(
+                FailureKind::ModelFailure,
+                t,
+                k,
+                &x,
+                format!("controller mode: {e}"),
+            );
         }
-        let options_for = |sampling: Sampling| IntegrateOptions { sampling, ..IntegrateOptions::new(config.integrator.method()) };
+        let options_for = |sampling: Sampling| IntegrateOptions {
+            sampling,
+            ..IntegrateOptions::new(config.integrator.method())
+        };
         let t_arm = gait.guard_arm_time().max(t);
         let t_end = gait.planned_step_start() + gait.options().phase_range.max * period;
         let step_start = t;
@@ -226,24 +318,37 @@ fn run_steps(
         let mut cl = ClosedLoop::new(plant, controller, gait);
         // step start: corrected eq. (13) resets the controller so that ξ(T_k⁺) = 0
         if let Err(e) = cl.reset_controller(t, &mut x) {
-            return failure(FailureKind::ModelFailure, t, k, &x, format!("controller reset: {e}"));
+            return failure(
+                FailureKind::ModelFailure,
+                t,
+                k,
+                &x,
+                format!("controller reset: {e}"),
+            );
         }
         if k == 1 {
-            let beta = cl.parameter_estimate(&x);
-            if let Err(e) = log.push(&mut cl, t, &x, None, side, k, beta) {
+            if let Err(e) = log.push(&mut cl, t, &x, None, k) {
                 return failure(FailureKind::ModelFailure, t, k, &x, e.to_string());
             }
         }
         let mut events = [
-            Event::new(move |_, x: &[f64]| foot.swing_foot_position(&x[..NDOF]).map_or(f64::NAN, |p| p.z))
-                .with_direction(Direction::Down)
-                .with_arming(Arming::AfterTime(t_arm)),
             Event::new(move |_, x: &[f64]| {
-                hip.point_position(&x[..NDOF], body::TRUNK, &Vector3::zeros()).map_or(f64::NAN, |p| p.z - min_hip)
+                foot.swing_foot_position(&x[..NDOF])
+                    .map_or(f64::NAN, |p| p.z)
+            })
+            .with_direction(Direction::Down)
+            .with_arming(Arming::AfterTime(t_arm)),
+            Event::new(move |_, x: &[f64]| {
+                hip.point_position(&x[..NDOF], body::TRUNK, &Vector3::zeros())
+                    .map_or(f64::NAN, |p| p.z - min_hip)
             })
             .with_direction(Direction::Down),
-            Event::new(move |_, x: &[f64]| scuff_foot.swing_foot_position(&x[..NDOF]).map_or(f64::NAN, |p| p.z + scuff_depth))
-                .with_direction(Direction::Down),
+            Event::new(move |_, x: &[f64]| {
+                scuff_foot
+                    .swing_foot_position(&x[..NDOF])
+                    .map_or(f64::NAN, |p| p.z + scuff_depth)
+            })
+            .with_direction(Direction::Down),
         ];
         let segment_end = |from: f64| match config.timing {
             ControlTiming::Continuous => t_end,
@@ -257,9 +362,18 @@ fn run_steps(
                 ControlTiming::Sampled { .. } => {
                     cl.set_held(None);
                     if let Err(e) = cl.evaluate_control(t, &x) {
-                        break Segment::Stop(failure(FailureKind::ModelFailure, t, k, &x, e.to_string()));
+                        break Segment::Stop(failure(
+                            FailureKind::ModelFailure,
+                            t,
+                            k,
+                            &x,
+                            e.to_string(),
+                        ));
                     }
-                    let held = Held { u: cl.u, state_dot: cl.state_dot.clone() };
+                    let held = Held {
+                        u: cl.u,
+                        state_dot: cl.state_dot.clone(),
+                    };
                     let u = held.u;
                     cl.set_held(Some(held));
                     Some(u)
@@ -267,36 +381,89 @@ fn run_steps(
             };
             let mut recorder = Recorder::default();
             let options = options_for(Sampling::At(grid(t, seg_end, config.record_period)));
-            let run = match integrate_until_observed(&mut cl, t, &x, seg_end, &mut events, &options, &mut recorder) {
+            let run = match integrate_until_observed(
+                &mut cl,
+                t,
+                &x,
+                seg_end,
+                &mut events,
+                &options,
+                &mut recorder,
+            ) {
                 Ok(run) => run,
-                Err(e) => break Segment::Stop(failure(FailureKind::ModelFailure, t, k, &x, format!("integrator setup: {e}"))),
+                Err(e) => {
+                    break Segment::Stop(failure(
+                        FailureKind::ModelFailure,
+                        t,
+                        k,
+                        &x,
+                        format!("integrator setup: {e}"),
+                    ));
+                }
             };
             add_stats(&mut log.result.stats, &run.stats);
             let n = x.len();
             let recorded = recorder.t.iter().enumerate().try_for_each(|(i, ts)| {
                 let xs = &recorder.x[i * n..(i + 1) * n];
-                let beta = cl.parameter_estimate(xs);
-                log.push(&mut cl, *ts, xs, held.as_ref(), side, k, beta)
+                log.push(&mut cl, *ts, xs, held.as_ref(), k)
             });
             if let Err(e) = recorded {
-                break Segment::Stop(failure(FailureKind::ModelFailure, t, k, &x, format!("recording: {e}")));
+                break Segment::Stop(failure(
+                    FailureKind::ModelFailure,
+                    t,
+                    k,
+                    &x,
+                    format!("recording: {e}"),
+                ));
             }
             match run.outcome {
                 PhaseOutcome::Reached { t: te, x: xe } => {
                     if te >= t_end {
-                        break Segment::Stop(failure(FailureKind::StepTooLong, te, k, &xe, format!("no touchdown by phase {:.3}", cl.phase(te))));
+                        break Segment::Stop(failure(
+                            FailureKind::StepTooLong,
+                            te,
+                            k,
+                            &xe,
+                            format!("no touchdown by phase {:.3}", cl.phase(te)),
+                        ));
                     }
                     x = xe;
                     t = te;
                 }
-                PhaseOutcome::Event { index: 0, t: te, x: xe } => break Segment::Touchdown(te, xe),
-                PhaseOutcome::Event { index: 1, t: te, x: xe } => {
-                    break Segment::Stop(failure(FailureKind::Fell, te, k, &xe, format!("stance hip below {min_hip} m")));
+                PhaseOutcome::Event {
+                    index: 0,
+                    t: te,
+                    x: xe,
+                } => break Segment::Touchdown(te, xe),
+                PhaseOutcome::Event {
+                    index: 1,
+                    t: te,
+                    x: xe,
+                } => {
+                    break Segment::Stop(failure(
+                        FailureKind::Fell,
+                        te,
+                        k,
+                        &xe,
+                        format!("stance hip below {min_hip} m"),
+                    ));
                 }
                 PhaseOutcome::Event { t: te, x: xe, .. } => {
-                    break Segment::Stop(failure(FailureKind::Scuffed, te, k, &xe, format!("swing foot {scuff_depth} m below the ground before the guard armed")));
+                    break Segment::Stop(failure(
+                        FailureKind::Scuffed,
+                        te,
+                        k,
+                        &xe,
+                        format!(
+                            "swing foot {scuff_depth} m below the ground before the guard armed"
+                        ),
+                    ));
                 }
-                PhaseOutcome::Failed { t: te, x: xe, failure: f } => {
+                PhaseOutcome::Failed {
+                    t: te,
+                    x: xe,
+                    failure: f,
+                } => {
                     let kind = match f {
                         Failure::Rhs { .. } => FailureKind::ModelFailure,
                         _ => FailureKind::Diverged,
@@ -319,28 +486,59 @@ fn run_steps(
             ControlTiming::Sampled { .. } => Some(cl.u),
         };
         let beta_minus = cl.parameter_estimate(&x_minus);
-        if let Err(e) = log.push(&mut cl, te, &x_minus, held_u.as_ref(), side, k, beta_minus) {
+        if let Err(e) = log.push(&mut cl, te, &x_minus, held_u.as_ref(), k) {
             return failure(FailureKind::ModelFailure, te, k, &x_minus, e.to_string());
         }
         drop(cl);
         let duration = te - step_start;
         if duration < config.limits.min_step_fraction * period && k > 1 {
-            return failure(FailureKind::StepTooShort, te, k, &x_minus, format!("step lasted {duration:.4} s of a planned {period} s"));
+            return failure(
+                FailureKind::StepTooShort,
+                te,
+                k,
+                &x_minus,
+                format!("step lasted {duration:.4} s of a planned {period} s"),
+            );
         }
         // impact with the plant's true masses, then relabeling
         let (q_minus, qd_minus) = state_parts(&x_minus);
         let impact = match impact_map(plant.params(), side, &q_minus, &qd_minus) {
             Ok(i) => i,
-            Err(e) => return failure(FailureKind::ModelFailure, te, k, &x_minus, format!("impact map: {e}")),
+            Err(e) => {
+                return failure(
+                    FailureKind::ModelFailure,
+                    te,
+                    k,
+                    &x_minus,
+                    format!("impact map: {e}"),
+                );
+            }
         };
         if !impact.validity.normal_impulse_positive() {
-            return failure(FailureKind::InvalidImpact, te, k, &x_minus, format!("normal impulse {:.4e} N·s ≤ 0", impact.validity.normal_impulse));
+            return failure(
+                FailureKind::InvalidImpact,
+                te,
+                k,
+                &x_minus,
+                format!(
+                    "normal impulse {:.4e} N·s ≤ 0",
+                    impact.validity.normal_impulse
+                ),
+            );
         }
         let beta_hat = beta_minus.unwrap_or(plant.params().masses);
         let planned_start = gait.planned_step_start();
         let replan = match gait.on_impact(te, side, beta_hat, reset) {
             Ok(report) => *report,
-            Err(e) => return failure(FailureKind::ModelFailure, te, k, &x_minus, format!("re-planning: {e}")),
+            Err(e) => {
+                return failure(
+                    FailureKind::ModelFailure,
+                    te,
+                    k,
+                    &x_minus,
+                    format!("re-planning: {e}"),
+                );
+            }
         };
         log.result.steps.push(StepRecord {
             index: k,
@@ -368,14 +566,25 @@ fn run_steps(
         if k == config.steps {
             // the post-impact row of the last step, with the controller reset for the next one
             if let Err(e) = controller.set_mode(mode_of(gait.side())) {
-                return failure(FailureKind::ModelFailure, t, k, &x, format!("controller mode: {e}"));
+                return failure(
+                    FailureKind::ModelFailure,
+                    t,
+                    k,
+                    &x,
+                    format!("controller mode: {e}"),
+                );
             }
             let mut cl = ClosedLoop::new(plant, controller, gait);
             if let Err(e) = cl.reset_controller(t, &mut x) {
-                return failure(FailureKind::ModelFailure, t, k, &x, format!("controller reset: {e}"));
+                return failure(
+                    FailureKind::ModelFailure,
+                    t,
+                    k,
+                    &x,
+                    format!("controller reset: {e}"),
+                );
             }
-            let (beta, new_side) = (cl.parameter_estimate(&x), cl.side());
-            if let Err(e) = log.push(&mut cl, t, &x, None, new_side, k + 1, beta) {
+            if let Err(e) = log.push(&mut cl, t, &x, None, k + 1) {
                 return failure(FailureKind::ModelFailure, t, k, &x, e.to_string());
             }
             return Outcome::Completed;
