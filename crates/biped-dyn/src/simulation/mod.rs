@@ -8,12 +8,14 @@
 //!   limits, initial error).
 //! - [`closed_loop`]: the ODE ẋ = f(t, x) of one continuous phase, x = [q; q̇; x_ctrl].
 //! - [`reset`]: the reset map the gait planner uses (the real impact map with estimated masses).
+//! - [`metrics`]: the scalar metrics of a run (tracking, torque, chattering, estimates).
 //! - [`outcome`]: how a run ended ([`Outcome`]) and the per-step records.
 //! - [`run`]: [`simulate`], the step loop.
 //! - [`setup`]: a whole experiment as plain data ([`Setup`], [`Setup::paper`]) and its run.
 
 pub mod closed_loop;
 pub mod config;
+pub mod metrics;
 pub mod outcome;
 pub mod reset;
 pub mod run;
@@ -23,6 +25,7 @@ pub use closed_loop::{ClosedLoop, ClosedLoopError, Plant};
 pub use config::{
     ControlTiming, FailureLimits, InitialCondition, IntegratorChoice, SimulationConfig,
 };
+pub use metrics::{RunMetrics, StepMetrics, run_metrics};
 pub use outcome::{FailureKind, Outcome, SimulationFailure, SimulationResult, StepRecord};
 pub use reset::ImpactReset;
 pub use run::{SimulationSetupError, simulate};
