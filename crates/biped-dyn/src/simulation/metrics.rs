@@ -70,11 +70,19 @@ fn row(v: &[f64], k: usize) -> &[f64] {
 }
 
 fn error_inf(r: &SimulationResult, k: usize) -> f64 {
-    row(&r.q, k).iter().zip(row(&r.q_des, k)).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max)
+    row(&r.q, k)
+        .iter()
+        .zip(row(&r.q_des, k))
+        .map(|(a, b)| (a - b).abs())
+        .fold(0.0, f64::max)
 }
 
 fn norm_of_difference(a: &[f64], b: &[f64]) -> f64 {
-    a.iter().zip(b).map(|(x, y)| (x - y) * (x - y)).sum::<f64>().sqrt()
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| (x - y) * (x - y))
+        .sum::<f64>()
+        .sqrt()
 }
 
 /// Computes the metrics of `result` against the true masses `beta` (kg).
@@ -96,19 +104,30 @@ pub fn run_metrics(result: &SimulationResult, beta: [f64; 3]) -> RunMetrics {
         // the pre-impact row is the last row of the step; the post-impact row follows it
         let pre = rows.last().copied();
         let post = pre.map(|k| k + 1).filter(|&k| k < n);
-        let jump = |k: Option<usize>, a: &[f64], b: &[f64]| k.map_or(f64::NAN, |k| norm_of_difference(row(a, k), row(b, k)));
+        let jump = |k: Option<usize>, a: &[f64], b: &[f64]| {
+            k.map_or(f64::NAN, |k| norm_of_difference(row(a, k), row(b, k)))
+        };
         steps.push(StepMetrics {
             index: record.index,
             rms_error: rms,
             final_error_inf: pre.map_or(f64::NAN, |k| error_inf(result, k)),
             duration: record.end - record.start,
             planned_duration: record.planned_end - record.planned_start,
-            error_jump: [jump(pre, &result.q, &result.q_des), jump(post, &result.q, &result.q_des)],
-            rate_error_jump: [jump(pre, &result.qd, &result.qd_des), jump(post, &result.qd, &result.qd_des)],
+            error_jump: [
+                jump(pre, &result.q, &result.q_des),
+                jump(post, &result.q, &result.q_des),
+            ],
+            rate_error_jump: [
+                jump(pre, &result.qd, &result.qd_des),
+                jump(post, &result.qd, &result.qd_des),
+            ],
         });
     }
     let errors: Vec<f64> = (0..n).map(|k| error_inf(result, k)).collect();
-    let time_to_threshold = errors.iter().position(|e| *e < TRACKING_THRESHOLD).map_or(f64::NAN, |k| result.t[k] - result.t[0]);
+    let time_to_threshold = errors
+        .iter()
+        .position(|e| *e < TRACKING_THRESHOLD)
+        .map_or(f64::NAN, |k| result.t[k] - result.t[0]);
     let settling_time = match errors.iter().rposition(|e| *e >= TRACKING_THRESHOLD) {
         None if n > 0 => 0.0,
         Some(k) if k + 1 < n => result.t[k + 1] - result.t[0],
@@ -125,10 +144,18 @@ pub fn run_metrics(result: &SimulationResult, beta: [f64; 3]) -> RunMetrics {
             }
         }
     }
-    let duration = if n > 1 { result.t[n - 1] - result.t[0] } else { 0.0 };
+    let duration = if n > 1 {
+        result.t[n - 1] - result.t[0]
+    } else {
+        0.0
+    };
     for i in 0..NDOF {
         u_rms[i] = (u_rms[i] / (n.max(1) as f64)).sqrt();
-        chattering[i] = if duration > 0.0 { chattering[i] / duration } else { 0.0 };
+        chattering[i] = if duration > 0.0 {
+            chattering[i] / duration
+        } else {
+            0.0
+        };
     }
     let beta_hat_final = if n > 0 {
         let b = &result.beta_hat[(n - 1) * 3..n * 3];

@@ -8,6 +8,7 @@
 //!   limits, initial error).
 //! - [`closed_loop`]: the ODE ẋ = f(t, x) of one continuous phase, x = [q; q̇; x_ctrl].
 //! - [`reset`]: the reset map the gait planner uses (the real impact map with estimated masses).
+//! - [`many`]: many runs in parallel, reduced to their metrics (sweeps).
 //! - [`metrics`]: the scalar metrics of a run (tracking, torque, chattering, estimates).
 //! - [`outcome`]: how a run ended ([`Outcome`]) and the per-step records.
 //! - [`run`]: [`simulate`], the step loop.
@@ -15,6 +16,7 @@
 
 pub mod closed_loop;
 pub mod config;
+pub mod many;
 pub mod metrics;
 pub mod outcome;
 pub mod reset;
@@ -25,6 +27,7 @@ pub use closed_loop::{ClosedLoop, ClosedLoopError, Plant};
 pub use config::{
     ControlTiming, FailureLimits, InitialCondition, IntegratorChoice, SimulationConfig,
 };
+pub use many::{RunSummary, run_many, run_summary, validate_all};
 pub use metrics::{RunMetrics, StepMetrics, run_metrics};
 pub use outcome::{FailureKind, Outcome, SimulationFailure, SimulationResult, StepRecord};
 pub use reset::ImpactReset;

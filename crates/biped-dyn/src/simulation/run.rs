@@ -63,7 +63,7 @@ fn check_setting(
     }
 }
 
-fn validate(config: &SimulationConfig) -> Result<(), SimulationSetupError> {
+pub(crate) fn validate(config: &SimulationConfig) -> Result<(), SimulationSetupError> {
     check_setting(
         "steps",
         config.steps as f64,

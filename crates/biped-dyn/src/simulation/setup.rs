@@ -277,6 +277,20 @@ impl Setup {
         Ok(Plant::new(self.plant, unmodeled, noise)?)
     }
 
+    /// Checks every input that can be checked without planning the gait: robot, gait spec,
+    /// gains and uncertainty settings, simulation settings.
+    ///
+    /// # Errors
+    /// The first invalid input.
+    pub fn validate(&self) -> Result<(), SetupError> {
+        self.plant.validate()?;
+        self.gait.validate(&self.plant)?;
+        self.build_controller()?;
+        self.build_plant()?;
+        super::run::validate(&self.simulation)?;
+        Ok(())
+    }
+
     /// Builds everything and simulates.
     ///
     /// # Errors

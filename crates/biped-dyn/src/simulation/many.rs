@@ -1,0 +1,81 @@
+//! Many independent runs in parallel (rayon), for comparisons and sweeps: each run is
+//! [`Setup::run`] followed by [`run_metrics`], so only the metrics travel back (a 3-step run
+//! records ~1200 samples; 10 000 of them would not fit in memory as trajectories). A run whose
+//! gait cannot be planned is reported as a model failure, never as an aborted batch; invalid
+//! inputs are caught up front by [`validate_all`].
+
+use rayon::prelude::*;
+
+use super::metrics::{RunMetrics, run_metrics};
+use super::outcome::Outcome;
+use super::setup::{Setup, SetupError};
+use crate::integrator::Stats;
+
+/// The summary of one run of a batch.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RunSummary {
+    /// The metrics (outcome, tracking, torque, estimates).
+    pub metrics: RunMetrics,
+    /// When the run failed: its time (s); NaN when it completed.
+    pub failure_t: f64,
+    /// The failure message ("" when it completed).
+    pub message: String,
+    /// Integrator statistics.
+    pub stats: Stats,
+}
+
+/// Checks every setup; the error names the first invalid one's index.
+///
+/// # Errors
+/// `(index, error)` of the first invalid setup.
+pub fn validate_all(setups: &[Setup]) -> Result<(), (usize, SetupError)> {
+    setups
+        .iter()
+        .enumerate()
+        .try_for_each(|(i, s)| s.validate().map_err(|e| (i, e)))
+}
+
+/// Runs one setup to its summary; planning failures become a model-failure summary.
+#[must_use]
+pub fn run_summary(setup: &Setup) -> RunSummary {
+    match setup.run() {
+        Ok(result) => {
+            let (failure_t, message) = match &result.outcome {
+                Outcome::Completed => (f64::NAN, String::new()),
+                Outcome::Failed(f) => (f.t, f.message.clone()),
+            };
+            RunSummary {
+                metrics: run_metrics(&result, setup.plant.masses),
+                failure_t,
+                message,
+                stats: result.stats,
+            }
+        }
+        Err(e) => RunSummary {
+            metrics: RunMetrics {
+                outcome: super::FailureKind::ModelFailure.name(),
+                steps_completed: 0,
+                steps: Vec::new(),
+                time_to_threshold: f64::NAN,
+                settling_time: f64::NAN,
+                u_peak: [f64::NAN; crate::NDOF],
+                u_rms: [f64::NAN; crate::NDOF],
+                chattering: [f64::NAN; crate::NDOF],
+                beta_hat_final: [f64::NAN; 3],
+                beta_error_final: f64::NAN,
+                unmodeled_norm_max: f64::NAN,
+                final_error_inf: f64::NAN,
+                duration: 0.0,
+            },
+            failure_t: f64::NAN,
+            message: e.to_string(),
+            stats: Stats::default(),
+        },
+    }
+}
+
+/// Runs every setup in parallel on the current rayon pool; results in input order.
+#[must_use]
+pub fn run_many(setups: &[Setup]) -> Vec<RunSummary> {
+    setups.par_iter().map(run_summary).collect()
+}
