@@ -1,16 +1,23 @@
 //! Walks the biped with the paper's ARC law and setup (MODEL.md §4.2, baseline f̃) and prints
-//! the step table: `cargo run --release -p biped-dyn --example walk_arc [STEPS] [RTOL]`.
+//! the step table: `cargo run --release -p biped-dyn --example walk_arc [STEPS] [RTOL] [CONTROL_PERIOD]`
+//! (a control period in seconds selects sampled-data control with a zero-order hold).
 
 use arc_core::control::uncertainty::BaselineUnmodeled;
 use arc_core::control::{AdaptiveRobustControl, ArcGains};
 use biped_dyn::gait::{Gait, GaitOptions, NominalGaitSpec};
-use biped_dyn::simulation::{ImpactReset, IntegratorChoice, Plant, SimulationConfig, simulate};
+use biped_dyn::simulation::{
+    ControlTiming, ImpactReset, IntegratorChoice, Plant, SimulationConfig, simulate,
+};
 use biped_dyn::{BipedParams, NDOF, Side, StanceModel};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut args = std::env::args().skip(1);
     let steps = args.next().map(|s| s.parse()).transpose()?.unwrap_or(3);
     let rtol: f64 = args.next().map(|s| s.parse()).transpose()?.unwrap_or(1e-8);
+    let timing = match args.next().map(|s| s.parse::<f64>()).transpose()? {
+        Some(period) => ControlTiming::Sampled { period },
+        None => ControlTiming::Continuous,
+    };
     let params = BipedParams::paper();
     let gains = ArcGains::paper();
     let mut reset = ImpactReset::new(params);
@@ -26,6 +33,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut controller = AdaptiveRobustControl::new(StanceModel::new(params, Side::Left)?, &gains)?;
     let config = SimulationConfig {
         steps,
+        timing,
         integrator: IntegratorChoice::Dopri5 {
             rtol,
             atol: rtol * 1e-2,
