@@ -7,10 +7,75 @@ from collections.abc import Sequence
 
 from arcbiped import __version__
 
+# Kept equal to arcbiped.sweep.runner's (tested); not imported, so that `arcbiped version`
+# does not load pyarrow, dask and matplotlib.
+SWEEP_BACKENDS = ("local", "dask")
+SWEEP_CHUNK_SIZE = 64
+
 
 def _cmd_version(_args: argparse.Namespace) -> int:
     print(f"arcbiped {__version__}")
     return 0
+
+
+def _cmd_sweep(args: argparse.Namespace) -> int:
+    import sys
+
+    from arcbiped import InvalidParameterError
+    from arcbiped.sweep import run_sweep
+
+    try:
+        result = run_sweep(
+            args.spec,
+            args.out,
+            backend=args.backend,
+            scheduler=args.scheduler,
+            chunk_size=args.chunk_size,
+            workers=args.workers,
+            progress=not args.no_progress,
+        )
+    except InvalidParameterError as err:
+        print(f"arcbiped sweep: error: {err}", file=sys.stderr)
+        return 2
+    print(
+        f"{result.runs_total} runs ({result.runs_resumed} already on disk, "
+        f"{result.runs_executed} run now) -> {result.results_path}; "
+        f"summary {result.summary.markdown}"
+    )
+    return 0
+
+
+def _add_sweep(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
+    sweep = sub.add_parser(
+        "sweep",
+        help="run (or resume) a Monte Carlo robustness sweep from a TOML spec",
+        description="Runs every run of SPEC in chunks, writes them to DIR as Parquet "
+        "(resumable: rerun the same command after an interruption), then the results "
+        "table and a summary (docs/sweeps.md).",
+    )
+    sweep.add_argument("spec", metavar="SPEC", help="the sweep spec (TOML)")
+    sweep.add_argument("--out", required=True, metavar="DIR", help="output directory")
+    sweep.add_argument("--backend", choices=SWEEP_BACKENDS, default="local", help="default: local")
+    sweep.add_argument(
+        "--scheduler",
+        metavar="ADDRESS",
+        help="Dask scheduler address (dask backend; default: start a LocalCluster)",
+    )
+    sweep.add_argument(
+        "--chunk-size",
+        type=int,
+        default=SWEEP_CHUNK_SIZE,
+        metavar="N",
+        help=f"runs per chunk file (default {SWEEP_CHUNK_SIZE})",
+    )
+    sweep.add_argument(
+        "--workers",
+        type=int,
+        metavar="N",
+        help="LocalCluster worker processes (dask backend without --scheduler; default 2)",
+    )
+    sweep.add_argument("--no-progress", action="store_true", help="no progress bar")
+    sweep.set_defaults(func=_cmd_sweep)
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -22,6 +87,7 @@ def build_parser() -> argparse.ArgumentParser:
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
     version = sub.add_parser("version", help="print the arcbiped version")
     version.set_defaults(func=_cmd_version)
+    _add_sweep(sub)
     return parser
 
 
