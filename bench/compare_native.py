@@ -121,9 +121,7 @@ def run(cmd: Sequence[str], what: str, env: dict[str, str] | None = None) -> str
         raise BenchError(f"{what}: cannot run {cmd[0]!r}: {exc}") from exc
     if proc.returncode != 0:
         tail = "\n".join((proc.stderr or proc.stdout).strip().splitlines()[-40:])
-        raise BenchError(
-            f"{what} failed (exit {proc.returncode}): {' '.join(cmd)}\n{tail}"
-        )
+        raise BenchError(f"{what} failed (exit {proc.returncode}): {' '.join(cmd)}\n{tail}")
     return proc.stdout
 
 
@@ -201,9 +199,7 @@ def timings(output: str, what: str) -> dict[str, float]:
         values = cast(dict[str, float], data["timings"])
         return {k: float(v) for k, v in values.items()}
     except (json.JSONDecodeError, KeyError, TypeError, ValueError) as exc:
-        raise BenchError(
-            f"{what}: unexpected output ({exc}):\n{output[:2000]}"
-        ) from exc
+        raise BenchError(f"{what}: unexpected output ({exc}):\n{output[:2000]}") from exc
 
 
 def ratio_cell(rust: float | None, pin: float | None) -> str:
@@ -216,9 +212,7 @@ def num_cell(value: float | None, digits: int = 0) -> str:
     return "—" if value is None else f"{value:,.{digits}f}"
 
 
-def table(
-    rust: dict[str, float], pin: dict[str, float], unit: str, digits: int
-) -> list[str]:
+def table(rust: dict[str, float], pin: dict[str, float], unit: str, digits: int) -> list[str]:
     lines = [
         f"| operation | arcbiped {unit} | Pinocchio {unit} | arcbiped / Pinocchio | note |",
         "|---|---:|---:|---:|---|",
@@ -233,9 +227,7 @@ def table(
     return lines
 
 
-def target_lines(
-    rust: dict[str, float], pin: dict[str, float], basis: str
-) -> list[str]:
+def target_lines(rust: dict[str, float], pin: dict[str, float], basis: str) -> list[str]:
     lines = []
     for label, r_op, p_op, limit in TARGETS:
         if r_op not in rust or p_op not in pin:
@@ -243,9 +235,7 @@ def target_lines(
             continue
         ratio = rust[r_op] / pin[p_op]
         verdict = "PASS" if ratio <= limit else "FAIL"
-        lines.append(
-            f"- {label} ({basis}): ratio {ratio:.3f} vs limit {limit} → **{verdict}**"
-        )
+        lines.append(f"- {label} ({basis}): ratio {ratio:.3f} vs limit {limit} → **{verdict}**")
     return lines
 
 
@@ -336,9 +326,7 @@ def callgrind_run(binary: Path, args: Sequence[str], out_file: Path, what: str) 
     return out_file
 
 
-def rust_instructions(
-    path: Path, expected_calls: int
-) -> tuple[dict[str, float], float]:
+def rust_instructions(path: Path, expected_calls: int) -> tuple[dict[str, float], float]:
     """Ir per call of each arcbiped operation, and the per-call glue in run_operation."""
     arcs, self_cost = parse_callgrind(path)
     out: dict[str, float] = {}
@@ -366,8 +354,7 @@ def rust_instructions(
     glue = sum(c for f, c in self_cost.items() if strip_args(f) == RUST_CALLER) + sum(
         c.inclusive
         for (caller, callee), c in arcs.items()
-        if strip_args(caller) == RUST_CALLER
-        and strip_args(callee) not in RUST_FUNCTIONS.values()
+        if strip_args(caller) == RUST_CALLER and strip_args(callee) not in RUST_FUNCTIONS.values()
     )
     return out, glue / (expected_calls * len(RUST_FUNCTIONS))
 
@@ -383,9 +370,7 @@ def pin_instructions(path: Path, expected_calls: int) -> dict[str, float]:
             t.inclusive += c.inclusive
             t.calls += c.calls
     if not totals:
-        raise BenchError(
-            "callgrind (Pinocchio): no op_* functions found (built with -g?)"
-        )
+        raise BenchError("callgrind (Pinocchio): no op_* functions found (built with -g?)")
     out = {}
     for op, t in totals.items():
         if t.calls != expected_calls:
@@ -400,30 +385,18 @@ def pin_instructions(path: Path, expected_calls: int) -> dict[str, float]:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(
-        description=__doc__.split("\n\n")[0] if __doc__ else None
-    )
-    parser.add_argument(
-        "--rounds", type=int, default=5, help="alternating rounds (default 5)"
-    )
-    parser.add_argument(
-        "--batches", type=int, default=101, help="batches per operation"
-    )
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0] if __doc__ else None)
+    parser.add_argument("--rounds", type=int, default=5, help="alternating rounds (default 5)")
+    parser.add_argument("--batches", type=int, default=101, help="batches per operation")
     parser.add_argument("--calls", type=int, default=2048, help="calls per batch")
     parser.add_argument(
         "--callgrind",
         action="store_true",
         help="also count instructions per call under callgrind",
     )
-    parser.add_argument(
-        "--cg-batches", type=int, default=1, help="batches under callgrind"
-    )
-    parser.add_argument(
-        "--cg-calls", type=int, default=256, help="calls per batch (callgrind)"
-    )
-    parser.add_argument(
-        "--no-timings", action="store_true", help="skip the wall-clock rounds"
-    )
+    parser.add_argument("--cg-batches", type=int, default=1, help="batches under callgrind")
+    parser.add_argument("--cg-calls", type=int, default=256, help="calls per batch (callgrind)")
+    parser.add_argument("--no-timings", action="store_true", help="skip the wall-clock rounds")
     parser.add_argument(
         "--prebuilt-pinocchio",
         action="store_true",
@@ -431,9 +404,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         "instead of compiling the algorithms from the headers",
     )
     parser.add_argument("--rebuild", action="store_true", help="rebuild the C++ tool")
-    parser.add_argument(
-        "--json", type=Path, help="also write all results to this JSON file"
-    )
+    parser.add_argument("--json", type=Path, help="also write all results to this JSON file")
     args = parser.parse_args(argv)
     if min(args.rounds, args.batches, args.calls, args.cg_batches, args.cg_calls) < 1:
         parser.error("counts must be positive")
@@ -441,11 +412,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     try:
         rust_bin = cargo_example("dynamics_timings")
         urdf_bin = cargo_example("biped_urdf")
-        extra = (
-            ["-DPINOCCHIO_ENABLE_TEMPLATE_INSTANTIATION"]
-            if args.prebuilt_pinocchio
-            else []
-        )
+        extra = ["-DPINOCCHIO_ENABLE_TEMPLATE_INSTANTIATION"] if args.prebuilt_pinocchio else []
         pin_bin = build_native(extra, args.rebuild)
         work = target_dir() / "pinocchio-native"
         work.mkdir(parents=True, exist_ok=True)
@@ -476,13 +443,8 @@ def main(argv: Sequence[str] | None = None) -> int:
                         "Pinocchio timings",
                     )
                 )
-            rust_med = {
-                op: statistics.median(r[op] for r in rust_rounds)
-                for op in rust_rounds[0]
-            }
-            pin_med = {
-                op: statistics.median(r[op] for r in pin_rounds) for op in pin_rounds[0]
-            }
+            rust_med = {op: statistics.median(r[op] for r in rust_rounds) for op in rust_rounds[0]}
+            pin_med = {op: statistics.median(r[op] for r in pin_rounds) for op in pin_rounds[0]}
             print(
                 f"## Wall clock: ns per call, median over {args.rounds} alternating rounds "
                 f"(each the median of {args.batches} batches of {args.calls} calls)\n"
@@ -500,13 +462,9 @@ def main(argv: Sequence[str] | None = None) -> int:
             }
             print(
                 "\nround-to-round range (min–max ns): arcbiped "
-                + ", ".join(
-                    f"{op} {lo:.0f}–{hi:.0f}" for op, (lo, hi) in spread.items()
-                )
+                + ", ".join(f"{op} {lo:.0f}–{hi:.0f}" for op, (lo, hi) in spread.items())
                 + "; Pinocchio "
-                + ", ".join(
-                    f"{op} {lo:.0f}–{hi:.0f}" for op, (lo, hi) in pin_spread.items()
-                )
+                + ", ".join(f"{op} {lo:.0f}–{hi:.0f}" for op, (lo, hi) in pin_spread.items())
             )
             print()
             results["wall_ns"] = {
@@ -519,9 +477,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             counts = [str(args.cg_batches), str(args.cg_calls)]
             expected = (args.cg_batches + 1) * args.cg_calls  # warm-up batch included
             print("callgrind runs", file=sys.stderr)
-            rust_cg = callgrind_run(
-                rust_bin, counts, work / "callgrind.arcbiped.out", "arcbiped"
-            )
+            rust_cg = callgrind_run(rust_bin, counts, work / "callgrind.arcbiped.out", "arcbiped")
             pin_cg = callgrind_run(
                 pin_bin,
                 [str(urdf), *counts],
@@ -530,9 +486,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             )
             rust_ir, glue = rust_instructions(rust_cg, expected)
             pin_ir = pin_instructions(pin_cg, expected)
-            print(
-                f"## callgrind: instructions (Ir) per call ({expected} calls per operation)\n"
-            )
+            print(f"## callgrind: instructions (Ir) per call ({expected} calls per operation)\n")
             print("\n".join(table(rust_ir, pin_ir, "Ir", 0)))
             print()
             print("\n".join(target_lines(rust_ir, pin_ir, "instructions")))

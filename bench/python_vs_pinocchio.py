@@ -20,9 +20,9 @@ from collections.abc import Callable
 
 import numpy as np
 import pinocchio as pin
+from bench.pinocchio_anchor import time_call
 
 import arcbiped
-from bench.pinocchio_anchor import time_call
 
 Pair = tuple[str, Callable[[], object], str, Callable[[], object]]
 
@@ -33,16 +33,17 @@ def pairs(biped: arcbiped.Biped, seed: int) -> list[Pair]:
     data = model.createData()
     rng = np.random.default_rng(seed)
     q, v, a, qdr = (rng.uniform(-1.0, 1.0, 9) for _ in range(4))
+    regressor = "computeJointTorqueRegressor"
     return [
         ("inverse_dynamics", lambda: biped.inverse_dynamics(q, v, a), "rnea",
          lambda: pin.rnea(model, data, q, v, a)),
         ("mass_matrix", lambda: biped.mass_matrix(q), "crba", lambda: pin.crba(model, data, q)),
         ("coriolis_matrix", lambda: biped.coriolis_matrix(q, v), "computeCoriolisMatrix",
          lambda: pin.computeCoriolisMatrix(model, data, q, v)),
-        ("regressor (9x3, Slotine-Li)", lambda: biped.regressor(q, v, qdr, a),
-         "computeJointTorqueRegressor", lambda: pin.computeJointTorqueRegressor(model, data, q, v, a)),
-        ("full_regressor (9x90)", lambda: biped.full_regressor(q, v, qdr, a),
-         "computeJointTorqueRegressor", lambda: pin.computeJointTorqueRegressor(model, data, q, v, a)),
+        ("regressor (9x3, Slotine-Li)", lambda: biped.regressor(q, v, qdr, a), regressor,
+         lambda: pin.computeJointTorqueRegressor(model, data, q, v, a)),
+        ("full_regressor (9x90)", lambda: biped.full_regressor(q, v, qdr, a), regressor,
+         lambda: pin.computeJointTorqueRegressor(model, data, q, v, a)),
         ("forward_dynamics", lambda: biped.forward_dynamics(q, v, a), "aba",
          lambda: pin.aba(model, data, q, v, a)),
     ]  # fmt: skip

@@ -12,10 +12,11 @@ import matplotlib
 
 matplotlib.use("Agg")
 
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-from matplotlib.figure import Figure  # noqa: E402
-from numpy.typing import NDArray  # noqa: E402
+import matplotlib.pyplot as plt
+import numpy as np
+from matplotlib.axes import Axes
+from matplotlib.figure import Figure
+from numpy.typing import NDArray
 
 Array = NDArray[np.float64]
 
@@ -33,7 +34,7 @@ JOINT_LABELS = (
 PARAMETER_LABELS = ("m1 lower limb", "m2 upper limb", "mT trunk")
 
 
-def _mark_impacts(ax: plt.Axes, impacts: Sequence[float]) -> None:
+def _mark_impacts(ax: Axes, impacts: Sequence[float]) -> None:
     for t in impacts:
         ax.axvline(t, color="0.6", lw=0.6, ls=":")
 
@@ -81,7 +82,7 @@ def estimates_figure(
     impacts: Sequence[float],
     title: str,
 ) -> Figure:
-    """Three panels: the estimate β̂_π,j (kg) with the true value and the bounds. beta_hat: (N, 3)."""
+    """Three panels: the estimate β̂_π,j (kg), true value and bounds. beta_hat: (N, 3)."""
     fig, axes = plt.subplots(1, 3, figsize=(12, 3.5), sharex=True, layout="constrained")
     for j, ax in enumerate(axes):
         ax.plot(t, beta_hat[:, j], lw=1.0, label="estimate")
