@@ -5,7 +5,7 @@
 use nalgebra::{DMatrix, DVector};
 
 use crate::Model;
-use crate::spatial::{Force, Inertia, Motion, Transform};
+use crate::spatial::{BodyCoriolis, Force, Inertia, Motion, Transform};
 
 /// Scratch memory for one [`Model`] (see the module doc). Not shared between threads: give
 /// each thread its own workspace.
@@ -30,8 +30,23 @@ pub struct Workspace {
     // composite-inertia pass (mass matrix)
     /// Ic[i]: composite inertia of the subtree rooted at i, body coordinates.
     pub(crate) ic: Vec<Inertia>,
-    /// Membership of the subtree of the current column's body (Coriolis matrix pass).
-    pub(crate) in_subtree: Vec<bool>,
+    // world-frame pass (`algorithms::world`, Coriolis matrix, full regressor)
+    /// s_world[i]: joint i's motion subspace X_base[i]⁻¹ S_i, base coordinates.
+    pub(crate) s_world: Vec<Motion>,
+    /// v_world[i]: body velocity from q̇, base coordinates.
+    pub(crate) v_world: Vec<Motion>,
+    /// a_world[i] = v_world[i] × s_world[i]: the reference acceleration of q̇_r = e_i.
+    pub(crate) a_world: Vec<Motion>,
+    /// Composite inertia of the subtree rooted at i, base coordinates.
+    pub(crate) ic_world: Vec<Inertia>,
+    /// Composite body Coriolis factor Bc of the subtree rooted at i, base coordinates.
+    pub(crate) bc_world: Vec<BodyCoriolis>,
+    /// Ic_i a_i + Bc_i s_i: the subtree force of column i of C (Coriolis matrix pass).
+    pub(crate) column_force: Vec<Force>,
+    /// Ic_i s_i (Coriolis matrix pass).
+    pub(crate) ic_s: Vec<Force>,
+    /// Bc_iᵀ s_i (Coriolis matrix pass).
+    pub(crate) bct_s: Vec<Force>,
     // regressor pass
     /// Column forces, body-major: `f_cols[i * ncols + c]` (resized on first use only).
     pub(crate) f_cols: Vec<Force>,
@@ -55,7 +70,14 @@ impl Workspace {
             a: vec![Motion::zero(); nb],
             f: vec![Force::zero(); nb],
             ic: vec![Inertia::zero(); nb],
-            in_subtree: vec![false; nb],
+            s_world: vec![Motion::zero(); nb],
+            v_world: vec![Motion::zero(); nb],
+            a_world: vec![Motion::zero(); nb],
+            ic_world: vec![Inertia::zero(); nb],
+            bc_world: vec![BodyCoriolis::default(); nb],
+            column_force: vec![Force::zero(); nb],
+            ic_s: vec![Force::zero(); nb],
+            bct_s: vec![Force::zero(); nb],
             f_cols: Vec::new(),
             bias: DVector::zeros(nb),
             zeros: DVector::zeros(nb),

@@ -1,19 +1,26 @@
-//! The Coriolis matrix C(q, q̇) with Ṁ − 2C skew-symmetric, column by column from the kernel of
-//! [`super::slotine_li_into`], which is linear in (q̇_r, q̈_r): column k is its torque for
-//! q̇_r = e_k, q̈_r = 0, without gravity. So C q̇_r from this matrix equals the recursion's
-//! C q̇_r exactly.
+//! The Coriolis matrix C(q, q̇) with Ṁ − 2C skew-symmetric, by composite body Coriolis factors
+//! in base coordinates (Echeandia & Wensing 2021, Alg. 1; Pinocchio's `computeCoriolisMatrix`).
 //!
-//! With q̇_r = e_k only the subtree of body k moves in the reference: w_i = ⁱX_k S_k and
-//! a_i = ⁱX_k (v_k × S_k) for i in subtree(k), zero elsewhere; body forces
-//! f_i = I a_i + ½[v_i ×* (I w_i) − I (v_i × w_i) + w_i ×* (I v_i)] are then carried to the root.
-//! The actual velocities v are computed once for all columns: O(n · depth) work in all.
+//! Column k of C is the torque of the recursion of [`super::slotine_li_into`] (linear in q̇_r)
+//! for q̇_r = e_k, q̈_r = 0 and no gravity. In base coordinates that reference motion gives
+//! every body i of subtree(k) the reference velocity s_k (joint k's motion subspace) and the
+//! reference acceleration a_k = v_k × s_k, so its body force is f_i = I_i a_k + B_i s_k with
+//! B_i = B(I_i, v_i) the body Coriolis factor ([`crate::spatial`]), and zero outside subtree(k).
+//! With the subtree sums Ic_j = Σ_{i ∈ sub(j)} I_i and Bc_j = Σ_{i ∈ sub(j)} B_i (all in base
+//! coordinates, so summed without transforms), C[j, k] = s_j · Σ_{i ∈ sub(j) ∩ sub(k)} f_i is
+//!
+//! - j an ancestor of k or j = k: C[j, k] = s_j · F_k, F_k = Ic_k a_k + Bc_k s_k;
+//! - j a descendant of k:  C[j, k] = s_j · (Ic_j a_k + Bc_j s_k) = a_k · (Ic_j s_j) + s_k · (Bc_jᵀ s_j);
+//! - otherwise 0.
+//!
+//! So C q̇_r from this matrix equals the recursion's C q̇_r, and the work is O(n) transforms
+//! plus one dot product per related pair. Massless bodies add nothing to Ic and Bc.
 
 use nalgebra::DMatrix;
 
-use super::kinematics::kinematics_unchecked;
-use super::recursion::{Reference, body_force, forward_pass};
-use super::validate;
-use crate::spatial::Force;
+use super::kinematics::kinematics_with_base_unchecked;
+use super::{validate, world};
+use crate::spatial::{BodyCoriolis, Inertia};
 use crate::{DynamicsError, Model, Workspace};
 
 /// Writes C(q, q̇) (n × n) into `c`.
@@ -31,43 +38,50 @@ pub fn coriolis_matrix_into(
     validate::workspace(ws.nbodies, n)?;
     validate::vectors(n, &[("q", q), ("qd", qd)])?;
     validate::output_shape("coriolis matrix", c, n, n)?;
-    // actual velocities v once: forward pass with q̇_r = q̇ and no acceleration
-    kinematics_unchecked(model, ws, q);
-    let zeros = std::mem::take(&mut ws.zeros);
-    forward_pass(model, ws, qd, Reference::Actual, zeros.as_slice(), false);
-    ws.zeros = zeros;
+    kinematics_with_base_unchecked(model, ws, q);
+    world::motion_subspaces(model, ws);
+    world::velocities(model, ws, qd);
+    // body inertias and Coriolis factors in base coordinates
+    for i in 0..n {
+        if model.massless[i] {
+            ws.ic_world[i] = Inertia::zero();
+            ws.bc_world[i] = BodyCoriolis::default();
+        } else {
+            let inertia = model.inertias[i].expressed_in_parent(&ws.x_base[i]);
+            ws.ic_world[i] = inertia;
+            ws.bc_world[i] = BodyCoriolis::new(&inertia, &ws.v_world[i]);
+        }
+    }
+    // subtree sums, leaves to root
+    for i in (0..n).rev() {
+        if let Some(p) = model.parents[i] {
+            let (ic, bc) = (ws.ic_world[i], ws.bc_world[i]);
+            ws.ic_world[p] += ic;
+            ws.bc_world[p] += bc;
+        }
+    }
+    // per body: a_k, F_k = Ic_k a_k + Bc_k s_k, Ic_k s_k, Bc_kᵀ s_k
     for k in 0..n {
-        // forward pass over subtree(k): reference velocity and acceleration of q̇_r = e_k
-        for i in 0..n {
-            ws.f[i] = Force::zero();
-        }
-        for i in k..n {
-            let member = i == k || model.parents[i].is_some_and(|p| p >= k && ws.in_subtree[p]);
-            ws.in_subtree[i] = member;
-            if !member {
-                continue;
+        let s = &ws.s_world[k];
+        let a = ws.v_world[k].cross_motion(s);
+        let (ic, bc) = (&ws.ic_world[k], &ws.bc_world[k]);
+        ws.a_world[k] = a;
+        ws.column_force[k] = ic.apply(&a) + bc.apply(s);
+        ws.ic_s[k] = ic.apply(s);
+        ws.bct_s[k] = bc.transpose_apply(s);
+    }
+    // fill: for every k and each ancestor-or-self j of k, C[j, k] and (j ≠ k) C[k, j]
+    c.as_mut_slice().fill(0.0);
+    for k in 0..n {
+        let mut j = k;
+        loop {
+            c[(j, k)] = ws.s_world[j].dot(&ws.column_force[k]);
+            if j != k {
+                c[(k, j)] = ws.a_world[j].dot(&ws.ic_s[k]) + ws.s_world[j].dot(&ws.bct_s[k]);
             }
-            let (w, a) = if i == k {
-                let s = model.joints[k].motion(1.0);
-                (s, ws.v[k].cross_motion(&s))
-            } else {
-                let p = model.parents[i].unwrap_or(k);
-                (
-                    ws.x_up[i].apply_motion(&ws.w[p]),
-                    ws.x_up[i].apply_motion(&ws.a[p]),
-                )
-            };
-            ws.w[i] = w;
-            ws.a[i] = a;
-            ws.f[i] = body_force(&model.inertias[i], &ws.v[i], &w, &a);
-        }
-        // backward pass: forces to joint torques, column k
-        let col = &mut c.as_mut_slice()[k * n..(k + 1) * n];
-        for i in (0..n).rev() {
-            col[i] = model.joints[i].project_force(&ws.f[i]);
-            if let Some(p) = model.parents[i] {
-                let fp = ws.x_up[i].transpose_apply_force(&ws.f[i]);
-                ws.f[p] += fp;
+            match model.parents[j] {
+                Some(p) => j = p,
+                None => break,
             }
         }
     }

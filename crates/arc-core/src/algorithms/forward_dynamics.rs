@@ -3,7 +3,7 @@
 
 use super::kinematics::kinematics_unchecked;
 use super::mass_matrix::mass_matrix_after_kinematics;
-use super::rnea::rnea_unchecked;
+use super::rnea::rnea_after_kinematics;
 use super::validate;
 use crate::linalg::{cholesky_in_place, cholesky_solve_in_place};
 use crate::{DynamicsError, Model, Workspace};
@@ -25,21 +25,13 @@ pub fn forward_dynamics_into(
     validate::workspace(ws.nbodies, n)?;
     validate::vectors(n, &[("q", q), ("qd", qd), ("tau", tau)])?;
     validate::output_len("qdd", qdd.len(), n)?;
-    // bias = C q̇ + G (RNEA with q̈ = 0)
+    // bias = C q̇ + G (RNEA with q̈ = 0), then M from the same kinematics pass
+    kinematics_unchecked(model, ws, q);
     let mut bias = std::mem::take(&mut ws.bias);
     let zeros = std::mem::take(&mut ws.zeros);
-    rnea_unchecked(
-        model,
-        ws,
-        q,
-        qd,
-        zeros.as_slice(),
-        true,
-        bias.as_mut_slice(),
-    );
+    rnea_after_kinematics(model, ws, qd, zeros.as_slice(), true, bias.as_mut_slice());
     ws.zeros = zeros;
     let mut mass = std::mem::take(&mut ws.mass);
-    kinematics_unchecked(model, ws, q);
     mass_matrix_after_kinematics(model, ws, &mut mass);
     let factor = cholesky_in_place("mass matrix", &mut mass);
     if factor.is_ok() {

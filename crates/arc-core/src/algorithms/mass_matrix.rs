@@ -42,7 +42,7 @@ pub(crate) fn mass_matrix_after_kinematics(
             ws.ic[p] += ic_in_parent;
         }
     }
-    m.fill(0.0);
+    m.as_mut_slice().fill(0.0);
     for i in 0..nb {
         // F = Ic_i S_i; M_ii = S_iᵀ F; then walk to the root: F = X_upᵀ F, M_ij = S_jᵀ F
         let mut f: Force = ws.ic[i].apply(&model.joints[i].motion(1.0));

@@ -2,6 +2,7 @@
 //! function validates its inputs (lengths, finiteness), overwrites its output, and has an
 //! allocating convenience twin where that is useful.
 
+mod body_regressor;
 mod coriolis;
 mod energy;
 mod forward_dynamics;
@@ -13,6 +14,7 @@ mod regressor;
 mod rnea;
 mod slotine_li;
 mod validate;
+mod world;
 
 pub use coriolis::coriolis_matrix_into;
 pub use energy::{kinetic_energy, potential_energy};

@@ -118,7 +118,7 @@ pub fn point_jacobian_into(
     validate::output_shape("point jacobian", jac, 3, model.ndof())?;
     kinematics_with_base_unchecked(model, ws, q);
     let p_world = ws.x_base[body].inverse_apply_point(local);
-    jac.fill(0.0);
+    jac.as_mut_slice().fill(0.0);
     let mut j = Some(body);
     while let Some(k) = j {
         // joint k's motion in world coordinates: X_base[k]⁻¹ S_k, then the point's velocity

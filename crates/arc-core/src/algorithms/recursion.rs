@@ -38,39 +38,61 @@ pub(crate) fn forward_pass(
         Motion::zero()
     };
     for i in 0..model.nbodies() {
-        let joint = &model.joints[i];
+        let s = model.joints[i].motion(1.0);
         let x_up = &ws.x_up[i];
-        let (v_p, w_p, a_p) = match model.parents[i] {
-            Some(p) => (ws.v[p], ws.w[p], ws.a[p]),
-            None => (Motion::zero(), Motion::zero(), a_base),
+        let parent = model.parents[i];
+        let (v, a) = match parent {
+            Some(p) => (x_up.apply_motion(&ws.v[p]), x_up.apply_motion(&ws.a[p])),
+            None => (Motion::zero(), x_up.apply_motion(&a_base)),
         };
-        let v = x_up.apply_motion(&v_p) + joint.motion(qd[i]);
+        let v = v + s * qd[i];
         let (w, s_qdr) = match reference {
-            Reference::Actual => (v, joint.motion(qd[i])),
+            Reference::Actual => (v, s * qd[i]),
             Reference::Rates(qd_r) => {
-                let s_qdr = joint.motion(qd_r[i]);
-                (x_up.apply_motion(&w_p) + s_qdr, s_qdr)
+                let s_qdr = s * qd_r[i];
+                let w = match parent {
+                    Some(p) => x_up.apply_motion(&ws.w[p]) + s_qdr,
+                    None => s_qdr,
+                };
+                (w, s_qdr)
             }
         };
         ws.v[i] = v;
         ws.w[i] = w;
-        ws.a[i] = x_up.apply_motion(&a_p) + joint.motion(qdd_r[i]) + v.cross_motion(&s_qdr);
+        ws.a[i] = a + s * qdd_r[i] + v.cross_motion(&s_qdr);
     }
 }
 
-/// f = I a + ½ [v ×* (I w) − I (v × w) + w ×* (I v)] (see the module doc).
+/// f = I a + ½ [v ×* (I w) − I (v × w) + w ×* (I v)] (see the module doc), evaluated as
+/// I (a − ½ v × w) + ½ [v ×* (I w) + w ×* (I v)] (three inertia products instead of four).
 #[inline]
 pub(crate) fn body_force(inertia: &Inertia, v: &Motion, w: &Motion, a: &Motion) -> Force {
     let iw = inertia.apply(w);
     let iv = inertia.apply(v);
-    let ivw = inertia.apply(&v.cross_motion(w));
-    inertia.apply(a) + (v.cross_force(&iw) - ivw + w.cross_force(&iv)) * 0.5
+    let a_ref = *a - v.cross_motion(w) * 0.5;
+    inertia.apply(&a_ref) + (v.cross_force(&iw) + w.cross_force(&iv)) * 0.5
 }
 
 /// f = I a + v ×* (I v), the Newton–Euler force (w = v).
 #[inline]
 pub(crate) fn newton_euler_force(inertia: &Inertia, v: &Motion, a: &Motion) -> Force {
     inertia.apply(a) + v.cross_force(&inertia.apply(v))
+}
+
+/// Body forces of the recursion into `ws.f`: f = `force`(I, i) for bodies with mass, zero for
+/// massless ones (their inertia is exactly zero, so every term vanishes).
+pub(crate) fn body_forces(
+    model: &Model,
+    ws: &mut Workspace,
+    force: impl Fn(&Inertia, &Workspace, usize) -> Force,
+) {
+    for i in 0..model.nbodies() {
+        ws.f[i] = if model.massless[i] {
+            Force::zero()
+        } else {
+            force(&model.inertias[i], ws, i)
+        };
+    }
 }
 
 /// Backward pass over `ws.f`: τ_i = S_iᵀ f_i, f_parent += X_upᵀ f_i. Consumes `ws.f`.

@@ -2,18 +2,26 @@
 //! (Atkeson, An & Hollerbach 1986 for the classical case; the same linearity of the body force
 //! of [`super::recursion`] in the inertia gives the Slotine–Li form). Grouped: Y = Y_π P and
 //! f0 = Y_π π₀ for a [`ParameterGrouping`], computed without forming Y_π (one body force per
-//! group term, one backward pass over p (+1) columns).
+//! group term, one backward pass over p (+1) columns). The full regressor uses the body blocks
+//! of [`super::body_regressor`] and world-frame joint motions ([`super::world`]).
 
 use nalgebra::{DMatrix, DVector};
 
-use super::kinematics::kinematics_unchecked;
+use super::body_regressor::BodyRegressor;
+use super::kinematics::{kinematics_unchecked, kinematics_with_base_unchecked};
 use super::recursion::{Reference, body_force, forward_pass};
-use super::validate;
-use crate::spatial::{Force, Inertia, PARAMS_PER_BODY};
+use super::{validate, world};
+use crate::spatial::{Force, PARAMS_PER_BODY};
 use crate::{DynamicsError, Model, ParameterGrouping, Workspace};
 
 /// Writes the full regressor Y_π (n × 10·nb; columns body-major in the parameter order of
 /// [`crate::spatial::Inertia`]) into `y`.
+///
+/// Body i's force is K_i π_i (K_i of [`super::body_regressor`], body coordinates), and joint j
+/// on the path from i to the root transmits it as torque s_j · X_base[i]ᵀ K_i π_i, with s_j the
+/// world motion subspace. So the row block is Y[j, 10i..10i+10] = (X_base[i] s_j)ᵀ K_i for every
+/// ancestor-or-self j of i (zero elsewhere): one motion transform and one 6×10 product per
+/// related pair, no force carried up the tree.
 ///
 /// # Errors
 /// [`DynamicsError::DimensionMismatch`] or [`DynamicsError::NonFinite`] for bad inputs.
@@ -34,28 +42,25 @@ pub fn full_regressor_into(
     validate::workspace(ws.nbodies, n)?;
     validate::vectors(n, &[("q", q), ("qd", qd), ("qd_r", qd_r), ("qdd_r", qdd_r)])?;
     validate::output_shape("regressor", y, n, PARAMS_PER_BODY * model.nbodies())?;
-    // forward pass: actual and reference velocities, reference accelerations
-    kinematics_unchecked(model, ws, q);
+    // forward pass: actual and reference velocities, reference accelerations; world subspaces
+    kinematics_with_base_unchecked(model, ws, q);
     forward_pass(model, ws, qd, Reference::Rates(qd_r), qdd_r, true);
+    world::motion_subspaces(model, ws);
+    let y = y.as_mut_slice();
     y.fill(0.0);
-    let mut unit = [0.0; PARAMS_PER_BODY];
     for i in 0..model.nbodies() {
-        for k in 0..PARAMS_PER_BODY {
-            // column k of body i: the body force of the unit parameter, carried to the root
-            unit[k] = 1.0;
-            let mut f = body_force(&Inertia::from_params(&unit), &ws.v[i], &ws.w[i], &ws.a[i]);
-            unit[k] = 0.0;
-            let col = PARAMS_PER_BODY * i + k;
-            let mut j = i;
-            loop {
-                y[(j, col)] = model.joints[j].project_force(&f);
-                match model.parents[j] {
-                    Some(p) => {
-                        f = ws.x_up[j].transpose_apply_force(&f);
-                        j = p;
-                    }
-                    None => break,
-                }
+        let k = BodyRegressor::new(&ws.v[i], &ws.w[i], &ws.a[i]);
+        let block = &mut y[PARAMS_PER_BODY * i * n..PARAMS_PER_BODY * (i + 1) * n];
+        let mut j = i;
+        loop {
+            // joint j's motion subspace in body i's coordinates, then its row of K_i
+            let s = ws.x_base[i].apply_motion(&ws.s_world[j]);
+            for (column, value) in block.chunks_exact_mut(n).zip(k.row(&s)) {
+                column[j] = value;
+            }
+            match model.parents[j] {
+                Some(p) => j = p,
+                None => break,
             }
         }
     }
@@ -110,7 +115,7 @@ pub fn grouped_regressor_into(
         }
     }
     // backward pass over all columns: Y_ic = S_iᵀ f_ic, f_parent,c += X_upᵀ f_ic
-    f0.fill(0.0);
+    f0.as_mut_slice().fill(0.0);
     for i in (0..nb).rev() {
         let joint = &model.joints[i];
         for c in 0..ncols {

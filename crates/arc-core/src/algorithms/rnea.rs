@@ -4,7 +4,7 @@
 use nalgebra::DVector;
 
 use super::kinematics::kinematics_unchecked;
-use super::recursion::{Reference, backward_pass, forward_pass, newton_euler_force};
+use super::recursion::{Reference, backward_pass, body_forces, forward_pass, newton_euler_force};
 use super::validate;
 use crate::{DynamicsError, Model, Workspace};
 
@@ -75,13 +75,25 @@ pub(crate) fn rnea_unchecked(
     with_gravity: bool,
     tau: &mut [f64],
 ) {
-    // forward pass: velocities and accelerations
     kinematics_unchecked(model, ws, q);
+    rnea_after_kinematics(model, ws, qd, qdd, with_gravity, tau);
+}
+
+/// RNEA reusing the workspace's kinematics pass.
+pub(crate) fn rnea_after_kinematics(
+    model: &Model,
+    ws: &mut Workspace,
+    qd: &[f64],
+    qdd: &[f64],
+    with_gravity: bool,
+    tau: &mut [f64],
+) {
+    // forward pass: velocities and accelerations
     forward_pass(model, ws, qd, Reference::Actual, qdd, with_gravity);
     // body forces: f = I a + v ×* I v
-    for i in 0..model.nbodies() {
-        ws.f[i] = newton_euler_force(&model.inertias[i], &ws.v[i], &ws.a[i]);
-    }
+    body_forces(model, ws, |inertia, ws, i| {
+        newton_euler_force(inertia, &ws.v[i], &ws.a[i])
+    });
     // backward pass: forces to joint torques
     backward_pass(model, ws, tau);
 }

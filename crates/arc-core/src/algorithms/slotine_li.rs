@@ -3,7 +3,7 @@
 //! Christoffel-consistent C that [`super::coriolis_matrix_into`] returns (paper eq. (3)).
 
 use super::kinematics::kinematics_unchecked;
-use super::recursion::{Reference, backward_pass, body_force, forward_pass};
+use super::recursion::{Reference, backward_pass, body_force, body_forces, forward_pass};
 use super::validate;
 use crate::{DynamicsError, Model, Workspace};
 
@@ -61,9 +61,9 @@ pub(crate) fn slotine_li_after_kinematics(
     // forward pass: actual and reference velocities, reference accelerations
     forward_pass(model, ws, qd, Reference::Rates(qd_r), qdd_r, with_gravity);
     // body forces: f = I a + ½[v ×* (I w) − I (v × w) + w ×* (I v)]
-    for i in 0..model.nbodies() {
-        ws.f[i] = body_force(&model.inertias[i], &ws.v[i], &ws.w[i], &ws.a[i]);
-    }
+    body_forces(model, ws, |inertia, ws, i| {
+        body_force(inertia, &ws.v[i], &ws.w[i], &ws.a[i])
+    });
     // backward pass: forces to joint torques
     backward_pass(model, ws, tau);
 }

@@ -34,6 +34,7 @@ impl ModelBuilder {
                 inertias: Vec::new(),
                 gravity: Vector3::new(0.0, 0.0, -STANDARD_GRAVITY),
                 tree_is_translation: Vec::new(),
+                massless: Vec::new(),
             },
         }
     }

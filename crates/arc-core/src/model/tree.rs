@@ -20,6 +20,9 @@ pub struct Model {
     /// Whether x_tree[i] is a pure translation (identity rotation): X_up then needs no 3×3
     /// product. Derived from `x_tree` by [`Model::with_derived_flags`].
     pub(crate) tree_is_translation: Vec<bool>,
+    /// Whether body i's inertia is exactly zero (a virtual link): its body force vanishes and
+    /// the recursions skip it. Derived from `inertias` by [`Model::with_derived_flags`].
+    pub(crate) massless: Vec<bool>,
 }
 
 impl Model {
@@ -111,7 +114,8 @@ impl Model {
         Ok(Model {
             inertias,
             ..self.clone()
-        })
+        }
+        .with_derived_flags())
     }
 
     /// A copy of this model whose base can translate freely: three prismatic joints along the
@@ -142,16 +146,22 @@ impl Model {
             inertias,
             gravity: self.gravity,
             tree_is_translation: Vec::new(),
+            massless: Vec::new(),
         }
         .with_derived_flags()
     }
 
-    /// Recomputes the fields derived from the tree transforms.
+    /// Recomputes the fields derived from the tree transforms and the inertias.
     pub(crate) fn with_derived_flags(mut self) -> Model {
         self.tree_is_translation = self
             .x_tree
             .iter()
             .map(|x| x.rot == nalgebra::Matrix3::identity())
+            .collect();
+        self.massless = self
+            .inertias
+            .iter()
+            .map(|inertia| *inertia == Inertia::zero())
             .collect();
         self
     }
