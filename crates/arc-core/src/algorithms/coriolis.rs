@@ -71,13 +71,15 @@ pub fn coriolis_matrix_into(
         ws.bct_s[k] = bc.transpose_apply(s);
     }
     // fill: for every k and each ancestor-or-self j of k, C[j, k] and (j ≠ k) C[k, j]
-    c.as_mut_slice().fill(0.0);
+    let c = c.as_mut_slice();
+    c.fill(0.0);
     for k in 0..n {
         let mut j = k;
         loop {
-            c[(j, k)] = ws.s_world[j].dot(&ws.column_force[k]);
+            // column-major: C[j, k] at k n + j
+            c[k * n + j] = ws.s_world[j].dot(&ws.column_force[k]);
             if j != k {
-                c[(k, j)] = ws.a_world[j].dot(&ws.ic_s[k]) + ws.s_world[j].dot(&ws.bct_s[k]);
+                c[j * n + k] = ws.a_world[j].dot(&ws.ic_s[k]) + ws.s_world[j].dot(&ws.bct_s[k]);
             }
             match model.parents[j] {
                 Some(p) => j = p,

@@ -17,11 +17,12 @@ use crate::{DynamicsError, Model, ParameterGrouping, Workspace};
 /// Writes the full regressor Y_π (n × 10·nb; columns body-major in the parameter order of
 /// [`crate::spatial::Inertia`]) into `y`.
 ///
-/// Body i's force is K_i π_i (K_i of [`super::body_regressor`], body coordinates), and joint j
-/// on the path from i to the root transmits it as torque s_j · X_base[i]ᵀ K_i π_i, with s_j the
-/// world motion subspace. So the row block is Y[j, 10i..10i+10] = (X_base[i] s_j)ᵀ K_i for every
-/// ancestor-or-self j of i (zero elsewhere): one motion transform and one 6×10 product per
-/// related pair, no force carried up the tree.
+/// Body i's force is K_i π_i (K_i: the body force as a linear map of the ten parameters, body
+/// coordinates), and joint j on the path from i to the root transmits it as the torque
+/// s_j · X_base,iᵀ K_i π_i, with s_j joint j's motion subspace in base coordinates. So the row
+/// block is Y(j, 10i .. 10i+10) = (X_base,i s_j)ᵀ K_i for every ancestor-or-self j of i (zero
+/// elsewhere): one motion transform and one structured 6×10 product per related pair, no force
+/// carried up the tree.
 ///
 /// # Errors
 /// [`DynamicsError::DimensionMismatch`] or [`DynamicsError::NonFinite`] for bad inputs.
@@ -116,19 +117,25 @@ pub fn grouped_regressor_into(
     }
     // backward pass over all columns: Y_ic = S_iᵀ f_ic, f_parent,c += X_upᵀ f_ic
     f0.as_mut_slice().fill(0.0);
+    let y = y.as_mut_slice();
     for i in (0..nb).rev() {
         let joint = &model.joints[i];
-        for c in 0..ncols {
-            let f = ws.f_cols[i * ncols + c];
-            let value = joint.project_force(&f);
+        // the parent's columns lie before body i's (parent < i)
+        let (earlier, own) = ws.f_cols.split_at_mut(i * ncols);
+        let own = &own[..ncols];
+        for (c, f) in own.iter().enumerate() {
+            let value = joint.project_force(f);
             if c < p {
-                y[(i, c)] = value;
+                y[c * n + i] = value;
             } else {
                 f0[i] = value;
             }
-            if let Some(parent) = model.parents[i] {
-                let fp = ws.x_up[i].transpose_apply_force(&f);
-                ws.f_cols[parent * ncols + c] += fp;
+        }
+        if let Some(parent) = model.parents[i] {
+            let x_up = &ws.x_up[i];
+            let parent_cols = &mut earlier[parent * ncols..(parent + 1) * ncols];
+            for (acc, f) in parent_cols.iter_mut().zip(own) {
+                *acc += x_up.transpose_apply_force(f);
             }
         }
     }

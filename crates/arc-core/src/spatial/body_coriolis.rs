@@ -40,10 +40,10 @@ impl BodyCoriolis {
         let (omega, u) = (&v.ang, &v.lin);
         let h = &inertia.first_moment;
         let momentum = inertia.apply(v);
-        let w = skew(omega);
-        let i_bar = &inertia.rot_inertia;
-        let sym = h * u.transpose() + u * h.transpose();
-        let upper_left = (w * i_bar - i_bar * w - skew(&momentum.ang) - sym) * 0.5
+        // Ī symmetric: [ω×] Ī − Ī [ω×] = A + Aᵀ with A = [ω×] Ī, so
+        // T = ½ (A' + A'ᵀ − [n×]) + (u · h) 1 with A' = A − h uᵀ
+        let a_prime = skew(omega) * inertia.rot_inertia - h * u.transpose();
+        let upper_left = (a_prime + a_prime.transpose() - skew(&momentum.ang)) * 0.5
             + Matrix3::from_diagonal_element(u.dot(h));
         Self {
             upper_left,
