@@ -28,6 +28,10 @@ use crate::integrator::{
 use crate::model::body;
 use crate::{NDOF, NPARAMS, impact_map, mode_of};
 
+/// A state component beyond this magnitude (rad, rad/s or controller state) is divergence:
+/// a model failure there is reported as `FailureKind::Diverged`.
+const DIVERGED_STATE: f64 = 1e6;
+
 /// A configuration that cannot be run (an input error, raised before anything is simulated).
 #[derive(Debug, Clone, PartialEq, Error)]
 pub enum SimulationSetupError {
@@ -464,8 +468,13 @@ fn run_steps(
                     x: xe,
                     failure: f,
                 } => {
+                    // a model failure on a blown-up state (e.g. the controller's gain
+                    // overflowing at |q| ~ 1e21 inside an RK4 stage) is divergence
+                    let blown_up = xe
+                        .iter()
+                        .any(|v| !v.is_finite() || v.abs() > DIVERGED_STATE);
                     let kind = match f {
-                        Failure::Rhs { .. } => FailureKind::ModelFailure,
+                        Failure::Rhs { .. } if !blown_up => FailureKind::ModelFailure,
                         _ => FailureKind::Diverged,
                     };
                     let message = match &f {
@@ -491,13 +500,20 @@ fn run_steps(
         }
         drop(cl);
         let duration = te - step_start;
-        if duration < config.limits.min_step_fraction * period && k > 1 {
+        // step 1 starts at phase s0, so it is measured against its planned remainder
+        // (1 − s0)·T_s; every later step against T_s
+        let planned_duration = if k == 1 {
+            gait.planned_step_start() + period - step_start
+        } else {
+            period
+        };
+        if duration < config.limits.min_step_fraction * planned_duration {
             return failure(
                 FailureKind::StepTooShort,
                 te,
                 k,
                 &x_minus,
-                format!("step lasted {duration:.4} s of a planned {period} s"),
+                format!("step lasted {duration:.4} s of a planned {planned_duration:.4} s"),
             );
         }
         // impact with the plant's true masses, then relabeling
