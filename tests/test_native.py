@@ -46,9 +46,25 @@ def test_exceptions_pickle(cls: type[Exception]) -> None:
     assert str(err) == "boom"
 
 
+#: Public names implemented in Python (the typed front end over the native calls).
+PYTHON_NAMES = {
+    "Gait",
+    "Outcome",
+    "SimulationResult",
+    "SimulationSetup",
+    "StepRecord",
+    "paper_setup",
+    "simulate",
+    "simulate_many",
+}
+
+
 def test_public_names() -> None:
     for name in arcbiped.__all__:
-        assert getattr(arcbiped, name) is getattr(_native, name)
+        if name in PYTHON_NAMES:
+            assert getattr(arcbiped, name).__module__.startswith("arcbiped."), name
+        else:
+            assert getattr(arcbiped, name) is getattr(_native, name)
 
 
 def test_contiguous_float64_is_returned_without_copy() -> None:

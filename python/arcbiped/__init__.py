@@ -17,15 +17,32 @@ from arcbiped._native import (
     __version__,
     mirror,
 )
+from arcbiped.config import SimulationSetup, paper_setup
+from arcbiped.simulation import (
+    Gait,
+    Outcome,
+    SimulationResult,
+    StepRecord,
+    simulate,
+    simulate_many,
+)
 
 __all__ = [
     "ArcError",
     "Biped",
+    "Gait",
     "InvalidParameterError",
     "NonFiniteError",
     "NotPositiveDefiniteError",
+    "Outcome",
     "ShapeError",
     "SimulationError",
+    "SimulationResult",
+    "SimulationSetup",
+    "StepRecord",
     "__version__",
     "mirror",
+    "paper_setup",
+    "simulate",
+    "simulate_many",
 ]

@@ -1,6 +1,6 @@
 """Type stubs of the native core ``arcbiped._native`` (Rust, PyO3)."""
 
-from typing import final
+from typing import Any, final
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -8,6 +8,7 @@ from numpy.typing import ArrayLike, NDArray
 __all__ = [
     "ArcError",
     "Biped",
+    "Gait",
     "InvalidParameterError",
     "NonFiniteError",
     "NotPositiveDefiniteError",
@@ -17,6 +18,10 @@ __all__ = [
     "check_batch",
     "check_vector",
     "mirror",
+    "normalize_setup",
+    "paper_setup",
+    "simulate",
+    "simulate_batch",
 ]
 
 __version__: str
@@ -115,6 +120,66 @@ class Biped:
         """Y for each row, shape (N, 9, 3)."""
     def swing_foot_position_batch(self, qs: ArrayLike) -> _Array:
         """Swing foot position for each row, shape (N, 3)."""
+    def impact_map(self, q: ArrayLike, qd: ArrayLike) -> tuple[_Array, _Array, _Array]:
+        """(q⁺, q̇⁺, impulse): the touchdown impact and relabeling; the state is the other
+        stance side's."""
+    def impact_details(self, q: ArrayLike, qd: ArrayLike) -> dict[str, Any]:
+        """Everything the impact map computes (post-impact state, impulse, extended q̇⁺ (12),
+        landing point, kinetic energies, validity data)."""
+    def skeleton(self, q: ArrayLike) -> _Array:
+        """World positions of the joint points, shape (8, 3) (rows: ``skeleton_names``)."""
+    @property
+    def skeleton_names(self) -> list[str]:
+        """Names of the ``skeleton`` rows."""
+    @property
+    def skeleton_segments(self) -> list[tuple[int, int]]:
+        """Stick-figure segments as pairs of ``skeleton`` row indices."""
 
 def mirror(q: ArrayLike) -> _Array:
     """D q with D = diag(−1, −1, 1, 1, 1, −1, −1, 1, 1): the left/right mirror map."""
+
+@final
+class Gait:
+    """The planned reference gait of a setup dict (MODEL.md §3.2)."""
+
+    def __new__(cls, setup: dict[str, Any] | None = None) -> Gait: ...
+    def sample(self, t: float) -> tuple[_Array, _Array, _Array]:
+        """(q_d, q̇_d, q̈_d) at global time ``t`` (s)."""
+    def phase(self, t: float) -> float:
+        """The phase s of the active step at time ``t``."""
+    @property
+    def step_index(self) -> int:
+        """The active step index k (1-based)."""
+    @property
+    def stance(self) -> str:
+        """The active step's stance leg."""
+    @property
+    def period(self) -> float:
+        """The step period T_s (s)."""
+    @property
+    def planned_step_start(self) -> float:
+        """τ_k (s)."""
+    @property
+    def actual_step_start(self) -> float:
+        """T_k (s)."""
+    @property
+    def guard_arm_time(self) -> float:
+        """When the touchdown guard arms (s)."""
+    def coefficients(self) -> _Array:
+        """The active step's Bezier coefficients, shape (M + 1, 9)."""
+    def on_impact(self, t: float, beta_hat: ArrayLike) -> dict[str, Any]:
+        """Replans at an impact at ``t`` with the estimate ``beta_hat``; advances the step."""
+    def swing_foot_reference(self, s: float) -> tuple[_Array, _Array]:
+        """Planned swing-foot position and velocity at phase ``s``."""
+
+def paper_setup(case: str = "arc") -> dict[str, Any]:
+    """Rust's ``Setup::paper(case)`` as the full explicit setup dict."""
+
+def normalize_setup(setup: dict[str, Any]) -> dict[str, Any]:
+    """Reads a setup dict strictly and returns the full explicit dict."""
+
+def simulate(setup: dict[str, Any]) -> dict[str, Any]:
+    """Runs one hybrid walking simulation (GIL released); returns the result dict."""
+
+def simulate_batch(setups: list[dict[str, Any]]) -> list[dict[str, Any]]:
+    """Runs several simulations in parallel; returns the result dicts in order."""

@@ -3,10 +3,11 @@
 //! batched methods release the GIL and run in parallel in `biped_dyn::batch`.
 
 use biped_dyn::batch::{self, BatchError};
-use biped_dyn::{Biped, BipedParams, NDOF, NPARAMS, Side, to_urdf};
+use biped_dyn::{Biped, BipedParams, NDOF, NPARAMS, Side, impact_map, to_urdf};
 use nalgebra::{DMatrix, DVector};
 use numpy::{PyArray1, PyArray2, PyArray3};
 use pyo3::prelude::*;
+use pyo3::types::PyDict;
 
 use crate::conv::{self, Batch};
 use crate::errors::{ErrorKind, OrRaise, dynamics_kind, new_err};
@@ -53,6 +54,13 @@ impl PyBiped {
         let v = conv::read_vector(name, obj, NDOF)?;
         conv::ensure_finite(py, name, v.as_slice())?;
         Ok(v.into_vec())
+    }
+
+    fn read_state(py: Python<'_>, name: &str, obj: &Bound<'_, PyAny>) -> PyResult<[f64; NDOF]> {
+        let v = Self::read(py, name, obj)?;
+        let mut out = [0.0; NDOF];
+        out.copy_from_slice(&v);
+        Ok(out)
     }
 
     fn read_rows<'py>(
@@ -467,6 +475,113 @@ impl PyBiped {
         py.detach(|| batch::swing_foot_position_batch(biped, q, &mut out))
             .map_err(|e| batch_err(py, &e))?;
         conv::batch_vectors_out(py, rows, 3, out)
+    }
+
+    /// The rigid plastic touchdown impact at the swing foot followed by leg relabeling
+    /// (MODEL.md §2.2), with this biped's masses, for the pre-impact state (q, q̇) of this
+    /// stance side. The returned state belongs to the **other** stance side, with the world
+    /// origin moved to the landing point (the new stance ankle, at rest).
+    ///
+    /// :returns: (q⁺ (9,), q̇⁺ (9,), impulse F (3,) of the ground on the landing foot, N·s, world).
+    #[allow(
+        clippy::type_complexity,
+        reason = "the (q_plus, qd_plus, impulse) triple"
+    )]
+    fn impact_map<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        qd: &Bound<'py, PyAny>,
+    ) -> PyResult<(
+        Bound<'py, PyArray1<f64>>,
+        Bound<'py, PyArray1<f64>>,
+        Bound<'py, PyArray1<f64>>,
+    )> {
+        let (q, qd) = (
+            Self::read_state(py, "q", q)?,
+            Self::read_state(py, "qd", qd)?,
+        );
+        let out = impact_map(self.inner.params(), self.inner.side(), &q, &qd).or_raise(py)?;
+        Ok((
+            conv::vector_out(py, &out.q_plus),
+            conv::vector_out(py, &out.qd_plus),
+            conv::vector_out(py, out.impulse.as_slice()),
+        ))
+    }
+
+    /// Everything the impact map computes (MODEL.md §2.2 step 6), as a dict: ``q_plus``,
+    /// ``qd_plus`` (9, new stance side), ``stance_plus``, ``impulse`` (3, N·s, world),
+    /// ``qd_extended_plus`` (12: old stance ankle velocity then q̇ before relabeling, old
+    /// labels), ``landing_point`` (3, m, pre-impact world frame), ``kinetic_energy_before``,
+    /// ``kinetic_energy_after`` (J), ``normal_impulse`` (N·s), ``friction_ratio``
+    /// (|F_xy|/F_z, inf if F_z ≤ 0), ``old_stance_foot_velocity`` (3, m/s, lift-off needs
+    /// z ≥ 0), ``swing_foot_velocity_before`` (3, m/s), ``consistent`` (F_z > 0, lift-off and
+    /// a descending swing foot).
+    fn impact_details<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        qd: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let (q, qd) = (
+            Self::read_state(py, "q", q)?,
+            Self::read_state(py, "qd", qd)?,
+        );
+        let out = impact_map(self.inner.params(), self.inner.side(), &q, &qd).or_raise(py)?;
+        let v = &out.validity;
+        let d = PyDict::new(py);
+        d.set_item("q_plus", conv::vector_out(py, &out.q_plus))?;
+        d.set_item("qd_plus", conv::vector_out(py, &out.qd_plus))?;
+        d.set_item("stance_plus", out.side_plus.name())?;
+        d.set_item("impulse", conv::vector_out(py, out.impulse.as_slice()))?;
+        d.set_item(
+            "qd_extended_plus",
+            conv::vector_out(py, &out.qd_extended_plus),
+        )?;
+        d.set_item(
+            "landing_point",
+            conv::vector_out(py, out.landing_point.as_slice()),
+        )?;
+        d.set_item("kinetic_energy_before", out.kinetic_energy_before)?;
+        d.set_item("kinetic_energy_after", out.kinetic_energy_after)?;
+        d.set_item("normal_impulse", v.normal_impulse)?;
+        d.set_item("friction_ratio", v.friction_ratio)?;
+        d.set_item(
+            "old_stance_foot_velocity",
+            conv::vector_out(py, v.old_stance_foot_velocity.as_slice()),
+        )?;
+        d.set_item(
+            "swing_foot_velocity_before",
+            conv::vector_out(py, v.swing_foot_velocity_before.as_slice()),
+        )?;
+        d.set_item("consistent", v.is_consistent())?;
+        Ok(d)
+    }
+
+    /// World positions (m) of the joint points for configuration ``q``, shape (8, 3), rows in
+    /// the order of ``skeleton_names``: stance ankle (the origin), stance knee, stance hip,
+    /// pelvis centre, trunk top, swing hip, swing knee, swing foot.
+    fn skeleton<'py>(
+        &mut self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        let q = Self::read(py, "q", q)?;
+        let pts = biped_dyn::skeleton::skeleton(&mut self.inner, &q).or_raise(py)?;
+        let flat: Vec<f64> = pts.iter().flat_map(|p| p.iter().copied()).collect();
+        conv::batch_vectors_out(py, pts.len(), 3, flat)
+    }
+
+    /// The names of the ``skeleton`` rows.
+    #[getter]
+    fn skeleton_names(&self) -> Vec<&'static str> {
+        biped_dyn::skeleton::POINT_NAMES.to_vec()
+    }
+
+    /// The stick-figure segments: pairs of ``skeleton`` row indices.
+    #[getter]
+    fn skeleton_segments(&self) -> Vec<(usize, usize)> {
+        biped_dyn::skeleton::SEGMENTS.to_vec()
     }
 
     fn __repr__(&self) -> String {

@@ -7,6 +7,9 @@
 pub mod biped;
 pub mod conv;
 pub mod errors;
+pub mod gait;
+pub mod setup;
+pub mod simulation;
 
 use numpy::{PyArray1, PyArray2};
 use pyo3::prelude::*;
@@ -74,5 +77,10 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(check_batch, m)?)?;
     m.add_class::<biped::PyBiped>()?;
     m.add_function(wrap_pyfunction!(biped::mirror, m)?)?;
+    m.add_class::<gait::PyGait>()?;
+    m.add_function(wrap_pyfunction!(setup::paper_setup, m)?)?;
+    m.add_function(wrap_pyfunction!(setup::normalize_setup, m)?)?;
+    m.add_function(wrap_pyfunction!(simulation::simulate, m)?)?;
+    m.add_function(wrap_pyfunction!(simulation::simulate_batch, m)?)?;
     Ok(())
 }

@@ -10,6 +10,7 @@
 //! - [`gait`]: the reference gait (task-space plan, IK, per-step Bezier polynomials with
 //!   reset-consistent first coefficients, MODEL.md §3.2).
 //! - [`simulation`]: the hybrid closed loop and [`simulation::simulate`].
+//! - [`skeleton`]: world positions of the joint points (stick figures).
 
 pub mod batch;
 mod biped;
@@ -21,6 +22,7 @@ mod params;
 pub mod relabel;
 mod side;
 pub mod simulation;
+pub mod skeleton;
 pub mod stance_model;
 pub mod timing;
 mod urdf;

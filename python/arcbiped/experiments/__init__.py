@@ -1,0 +1,1 @@
+"""Experiments: each module runs one study and writes its figures and data."""

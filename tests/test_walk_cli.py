@@ -1,0 +1,44 @@
+"""``arcbiped walk`` writes its files."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+
+from arcbiped.cli import main
+from arcbiped.config import SimulationSetup
+from arcbiped.experiments.walk import walk_setup
+
+
+def test_walk_writes_the_files(tmp_path: Path) -> None:
+    out = tmp_path / "walk"
+    assert main(["walk", "--steps", "2", "--out", str(out)]) == 0
+    for name in ("joints", "stick_figure"):
+        for ext in ("png", "pdf"):
+            path = out / f"{name}.{ext}"
+            assert path.stat().st_size > 1000, path
+    assert (out / "joints.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert SimulationSetup.from_toml(out / "config.toml") == walk_setup(steps=2)
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["outcome"]["kind"] == "completed"
+    assert summary["steps_completed"] == 2
+    assert len(summary["step_durations_s"]) == 2
+    with np.load(out / "result.npz") as data:
+        assert data["q"].shape[1] == 9
+        assert data["steps_end"].shape == (2,)
+    assert not list(out.glob("*.tmp"))
+
+
+def test_walk_from_a_config_and_a_failed_walk(tmp_path: Path) -> None:
+    cfg = tmp_path / "in.toml"
+    walk_setup(steps=1).to_toml(cfg)
+    out = tmp_path / "o"
+    # Case 1 on the wrong masses β̂(0) does not complete the step: exit code 1, files written
+    assert main(["walk", "--config", str(cfg), "--out", str(out), "--case", "io_pd"]) == 1
+    assert SimulationSetup.from_toml(out / "config.toml").controller.case == "io_pd"
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["outcome"]["kind"] != "completed"
+    assert summary["outcome"]["message"]
+    assert (out / "stick_figure.png").stat().st_size > 1000
