@@ -1,7 +1,7 @@
 """Stand-ins for the interfaces the sweep codes against, for the sweep tests.
 
-- ``FakeSimulationSetup`` / ``paper_setup``: ``arcbiped.config`` with the documented nested
-  dict schema; ``from_dict`` is strict (same keys as the paper setup, 3 masses, 9 errors).
+- ``config_module`` / ``paper_setup``: the real ``arcbiped.config``, with ``paper_setup`` going
+  through :func:`paper_dict` so a test can pretend the paper setup changed.
 - ``fake_batch(dicts)`` / ``fake_run_summaries(setups)``: ``arcbiped.run_summaries`` as a fast
   deterministic function of each setup dict (SHA-256 of its canonical JSON plus a smooth
   "physics" score), so bit-for-bit, resume and backend tests compare meaningful numbers.
@@ -11,97 +11,30 @@ Module-level functions only: Dask pickles ``fake_batch`` by reference or by valu
 
 from __future__ import annotations
 
-import copy
 import hashlib
 import json
 import math
 import sys
 import types
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass
 from typing import Any
 
 import pytest
 
 import arcbiped
+from arcbiped import config as _config
 
-CASES = ("io_pd", "ac", "rc", "arc", "computed_torque")
+CASES = _config.CASES
 
 
 def paper_dict(case: str) -> dict[str, Any]:
-    if case not in CASES:
-        raise arcbiped.InvalidParameterError(f"unknown case {case!r}")
-    return {
-        "robot": {
-            "masses": [0.4, 0.8, 4.8],
-            "geometry": {"shank": 0.4, "thigh": 0.4, "hip_width": 0.15},
-        },
-        "gait": {"step_period": 0.5, "step_length": 0.2, "degree": 5},
-        "controller": {
-            "case": case,
-            "gains": {
-                "k_xi": 60.0 if case == "ac" else 40.0,
-                "k_s": 20.0,
-                "phi": 30.0,
-                "eps1": 1.0,
-                "eps2": 0.5,
-                "gamma": 40.0,
-                "beta_min": [-1.1, -0.4, -1.2],
-                "beta_max": [3.4, 2.3, 16.8],
-                "eps_beta": 0.01,
-                "h_f": 30.0,
-                "beta_hat0": [2.7, 2.1, 10.8],
-                "compensator": {"b_c": 100.0, "d_c": 20.0},
-            },
-            "kp": 100.0,
-            "kd": 20.0,
-            "torque_limit": None,
-        },
-        "uncertainty": {"baseline": True, "square_wave": None, "friction": None},
-        "noise": None,
-        "simulation": {
-            "steps": 3,
-            "integrator": {"method": "dopri5", "rtol": 1e-8, "atol": 1e-10},
-            "initial": {
-                "start_phase": 0.15,
-                "position_error": [0.2] * 9,
-                "velocity_error": [0.3] * 9,
-            },
-        },
-    }
+    """The real paper setup's dict (a function, so a test can pretend it changed)."""
+    return _config.paper_setup(case).to_dict()  # type: ignore[arg-type]
 
 
-def _same_keys(a: Any, b: Any, where: str) -> None:
-    if isinstance(a, Mapping):
-        if not isinstance(b, Mapping) or set(a) != set(b):
-            raise arcbiped.InvalidParameterError(f"{where}: keys differ")
-        for k in a:
-            if a[k] is not None and b[k] is not None:
-                _same_keys(a[k], b[k], f"{where}.{k}")
-
-
-@dataclass(frozen=True)
-class FakeSimulationSetup:
-    data: Mapping[str, Any]
-
-    def to_dict(self) -> dict[str, Any]:
-        return copy.deepcopy(dict(self.data))
-
-    @classmethod
-    def from_dict(cls, d: Mapping[str, Any]) -> FakeSimulationSetup:
-        _same_keys(paper_dict(d["controller"]["case"]), d, "setup")
-        if len(d["robot"]["masses"]) != 3 or min(d["robot"]["masses"]) <= 0:
-            raise arcbiped.InvalidParameterError("robot.masses: 3 positive masses")
-        for k in ("position_error", "velocity_error"):
-            if len(d["simulation"]["initial"][k]) != 9:
-                raise arcbiped.InvalidParameterError(f"simulation.initial.{k}: 9 values")
-        if not isinstance(d["simulation"]["steps"], int) or d["simulation"]["steps"] < 1:
-            raise arcbiped.InvalidParameterError("simulation.steps ≥ 1")
-        return cls(copy.deepcopy(dict(d)))
-
-
-def paper_setup(case: str) -> FakeSimulationSetup:
-    return FakeSimulationSetup(paper_dict(case))
+def paper_setup(case: str) -> Any:
+    """``arcbiped.config.paper_setup`` through :func:`paper_dict`."""
+    return _config.SimulationSetup.from_dict(paper_dict(case))
 
 
 def _unit(digest: bytes, k: int) -> float:
@@ -109,15 +42,25 @@ def _unit(digest: bytes, k: int) -> float:
     return int.from_bytes(digest[4 * k : 4 * k + 4], "little") / 2**32
 
 
+def _nine(v: Any) -> list[float]:
+    """A per-joint setting given as one number or 9 values."""
+    return [float(v)] * 9 if isinstance(v, int | float) else [float(x) for x in v]
+
+
+def _scalar_gain(v: Any) -> float:
+    """A gain given as s (meaning s·I) or a matrix (its first diagonal entry)."""
+    return float(v) if isinstance(v, int | float) else float(v[0][0])
+
+
 def fake_summary(d: Mapping[str, Any]) -> dict[str, Any]:
     """Deterministic metrics of one setup dict (the same dict gives the same numbers)."""
     digest = hashlib.sha256(json.dumps(d, sort_keys=True).encode()).digest()
     u = [_unit(digest, k) for k in range(8)]
     masses = d["robot"]["masses"]
-    pos = d["simulation"]["initial"]["position_error"]
+    pos = _nine(d["simulation"]["initial"]["position_error"])
     sw = d["uncertainty"]["square_wave"]
     amp = 0.0 if sw is None else abs(sw[0])
-    gain = d["controller"]["gains"]["k_xi"]
+    gain = _scalar_gain(d["controller"]["gains"]["k_xi"])
     steps = d["simulation"]["steps"]
     case = d["controller"]["case"]
     # A smooth "difficulty": larger errors and disturbances, smaller gains fail more often.
@@ -163,14 +106,17 @@ def fake_batch(setups: list[dict[str, Any]]) -> list[dict[str, Any]]:
     return [fake_summary(s) for s in setups]
 
 
-def fake_run_summaries(setups: Sequence[FakeSimulationSetup]) -> list[dict[str, Any]]:
+def fake_run_summaries(setups: Sequence[Any]) -> list[dict[str, Any]]:
     """``arcbiped.run_summaries`` on fake setups."""
     return [fake_summary(s.to_dict()) for s in setups]
 
 
 def config_module() -> types.ModuleType:
+    """The real ``arcbiped.config`` with ``paper_setup`` going through :func:`paper_dict`."""
     mod = types.ModuleType("arcbiped.config")
-    mod.SimulationSetup = FakeSimulationSetup  # type: ignore[attr-defined]
+    for name in dir(_config):
+        if not name.startswith("__"):
+            setattr(mod, name, getattr(_config, name))
     mod.paper_setup = paper_setup  # type: ignore[attr-defined]
     return mod
 
