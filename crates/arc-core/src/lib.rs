@@ -16,6 +16,7 @@ pub mod linalg;
 pub mod linear_in_parameters;
 pub mod model;
 pub mod spatial;
+pub mod stability;
 pub mod workspace;
 
 pub use error::DynamicsError;

@@ -13,6 +13,7 @@
 
 pub mod batch;
 mod biped;
+pub mod certificate;
 pub mod gait;
 pub mod impact;
 pub mod integrator;
