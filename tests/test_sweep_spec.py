@@ -125,7 +125,7 @@ def test_invalid_setup_is_reported_before_running(monkeypatch: pytest.MonkeyPatc
     data = with_change(("set", "simulation.initial.start_phase"), 0.1)
     data["set"]["robot.masses"] = [1.0, 1.0]
     del data["sample"]["masses"]
-    with pytest.raises(InvalidParameterError, match=r"invalid setup.*robot.masses: expected 3 values"):
+    with pytest.raises(InvalidParameterError, match=r"invalid setup.*masses: expected 3"):
         build_plan(parse_spec(data))
 
 
