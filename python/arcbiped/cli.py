@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 from collections.abc import Sequence
+from typing import Any
 
 from arcbiped import __version__
 from arcbiped.config import CASES
@@ -93,6 +94,80 @@ def _cmd_walk(args: argparse.Namespace) -> int:
     return 0 if result.outcome.ok else 1
 
 
+def _cmd_experiment(args: argparse.Namespace) -> int:
+    """fig3 | fig4 | compare: run the experiment, write its files, print the metrics table."""
+    import dataclasses
+
+    from arcbiped.experiments.common import ExperimentConfig
+    from arcbiped.experiments.compare import CompareConfig, run_compare
+    from arcbiped.experiments.fig3 import Fig3Config, run_fig3
+    from arcbiped.experiments.fig4 import Fig4Config, run_fig4
+
+    kinds: dict[str, tuple[type[ExperimentConfig], Any]] = {
+        "fig3": (Fig3Config, run_fig3),
+        "fig4": (Fig4Config, run_fig4),
+        "compare": (CompareConfig, run_compare),
+    }
+    config_type, run = kinds[args.command]
+    config = config_type() if args.config is None else config_type.from_toml(args.config)
+    if args.steps is not None:
+        config = dataclasses.replace(config, steps=args.steps)
+    print(f"arcbiped {args.command}: {config.steps} steps -> {args.out}", flush=True)
+    doc = run(args.out, config)
+    from pathlib import Path
+
+    print((Path(args.out) / "metrics.md").read_text(encoding="utf-8"))
+    ok = all(r["outcome"] == "completed" for r in doc["cases"].values())
+    return 0 if ok or args.command == "compare" else 1
+
+
+def _cmd_results(args: argparse.Namespace) -> int:
+    """results: run every experiment and write docs/results.md."""
+    from arcbiped.experiments.results import write_results
+
+    path = write_results(args.out, work=args.work, long_steps=args.long_steps)
+    print(f"wrote {path}")
+    return 0
+
+
+def _add_experiments(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
+    helps = {
+        "fig3": "the paper's Fig. 3: ARC over three steps (tracking, estimates, torques)",
+        "fig4": "the paper's Fig. 4: ARC with the extra nonlinearity, next to the nominal run",
+        "compare": "Cases 1-4 (IO-PD, AC, RC, ARC) on one setup, with a metrics table",
+    }
+    for name, text in helps.items():
+        p = sub.add_parser(
+            name,
+            help=text,
+            description=f"{text}. Writes PNG and PDF figures, metrics.json, metrics.md and "
+            "the config used (config.toml) into --out.",
+        )
+        p.add_argument("--out", required=True, metavar="DIR", help="output directory")
+        p.add_argument("--steps", type=int, default=None, help="steps to walk (default 3)")
+        p.add_argument(
+            "--config",
+            default=None,
+            metavar="FILE",
+            help="experiment TOML ([experiment] and [setup] tables) or a plain setup TOML",
+        )
+        p.set_defaults(func=_cmd_experiment)
+    results = sub.add_parser(
+        "results",
+        help="run fig3, fig4, compare and the long walks, and write docs/results.md",
+        description="Generates the results document from actual runs: how each of the paper's "
+        "five claims (MODEL.md §5) holds or does not, with the numbers.",
+    )
+    results.add_argument("--out", default="docs/results.md", help="the Markdown file")
+    results.add_argument(
+        "--work", default="out/results", metavar="DIR", help="where the runs' files go"
+    )
+    results.add_argument(
+        "--long-steps", type=int, default=50, help="steps of the long walks (default 50)"
+    )
+    results.set_defaults(func=_cmd_results)
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser with every subcommand registered."""
     parser = argparse.ArgumentParser(
@@ -120,6 +195,7 @@ def build_parser() -> argparse.ArgumentParser:
         help="controller case with the paper's gains (default computed_torque)",
     )
     walk.set_defaults(func=_cmd_walk)
+    _add_experiments(sub)
     return parser
 
 

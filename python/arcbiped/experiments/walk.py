@@ -9,16 +9,11 @@ from __future__ import annotations
 import dataclasses
 import json
 import os
-import sys
-import time
-from concurrent.futures import ThreadPoolExecutor
-from concurrent.futures import TimeoutError as FutureTimeout
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
-from tqdm import tqdm
 
 from arcbiped._native import Biped
 from arcbiped.config import (
@@ -30,8 +25,9 @@ from arcbiped.config import (
     paper_setup,
     write_atomic,
 )
+from arcbiped.experiments.runner import run_one
 from arcbiped.plotting import plot_joints, plot_stick_figure, save_figure
-from arcbiped.simulation import SimulationResult, simulate
+from arcbiped.simulation import SimulationResult
 
 __all__ = ["run_walk", "walk_setup", "world_skeletons"]
 
@@ -82,23 +78,6 @@ def world_skeletons(
     return np.array(times), np.array(poses).reshape(-1, 8, 3), segments
 
 
-def _run_with_progress(setup: SimulationSetup, label: str) -> SimulationResult:
-    """One native call in a worker thread (the GIL is released), with an elapsed-time
-    indicator on stderr for runs longer than a second."""
-    with ThreadPoolExecutor(max_workers=1) as pool:
-        future = pool.submit(simulate, setup)
-        start = time.perf_counter()
-        try:
-            return future.result(timeout=1.0)
-        except FutureTimeout:
-            pass
-        with tqdm(desc=label, unit="s", file=sys.stderr, leave=False) as bar:
-            while not future.done():
-                time.sleep(0.1)
-                bar.update(round(time.perf_counter() - start, 1) - bar.n)
-        return future.result()
-
-
 def run_walk(
     out: str | os.PathLike[str],
     setup: SimulationSetup | None = None,
@@ -120,7 +99,7 @@ def run_walk(
     label = f"walk: {c}, {s.simulation.steps} steps, {s.simulation.integrator}"
     if not quiet:
         print(f"running {label}", flush=True)
-    result = _run_with_progress(s, "simulating")
+    result = run_one(s, "simulating")
     paths: list[Path] = []
     config_path = out_dir / "config.toml"
     s.to_toml(config_path)

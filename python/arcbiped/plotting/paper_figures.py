@@ -1,4 +1,4 @@
-"""The figures of the paper's Section V and of the case comparison (pure: arrays in, figure out).
+"""The figures of the paper's Section V and of the case comparison (arrays in, figure out).
 
 Every function takes plain numpy arrays (time in s, angles in rad, torques in N·m, masses in
 kg) and returns a :class:`matplotlib.figure.Figure`; nothing here simulates or writes files.
@@ -12,7 +12,6 @@ import matplotlib
 
 matplotlib.use("Agg")
 
-import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib.axes import Axes
 from matplotlib.figure import Figure
@@ -39,29 +38,12 @@ def _mark_impacts(ax: Axes, impacts: Sequence[float]) -> None:
         ax.axvline(t, color="0.6", lw=0.6, ls=":")
 
 
-def tracking_figure(
-    t: Array, q: Array, q_des: Array, impacts: Sequence[float], title: str
-) -> Figure:
-    """Nine panels: q_i (solid) and q_d,i (dashed) over time, impacts dotted. q: (N, 9)."""
-    fig, axes = plt.subplots(3, 3, figsize=(12, 8), sharex=True, layout="constrained")
-    for i, ax in enumerate(axes.flat):
-        ax.plot(t, q[:, i], lw=1.0, label="q")
-        ax.plot(t, q_des[:, i], lw=1.0, ls="--", label="q_d")
-        _mark_impacts(ax, impacts)
-        ax.set_title(JOINT_LABELS[i], fontsize=9)
-        ax.set_ylabel("rad", fontsize=8)
-    for ax in axes[-1]:
-        ax.set_xlabel("t (s)")
-    axes.flat[0].legend(fontsize=8)
-    fig.suptitle(title)
-    return fig
-
-
 def tracking_error_figure(
     t: Array, q: Array, q_des: Array, impacts: Sequence[float], title: str
 ) -> Figure:
     """Nine panels of the tracking error e_i = q_i − q_d,i (rad)."""
-    fig, axes = plt.subplots(3, 3, figsize=(12, 8), sharex=True, layout="constrained")
+    fig = Figure(figsize=(12, 8), layout="constrained")
+    axes = fig.subplots(3, 3, sharex=True)
     for i, ax in enumerate(axes.flat):
         ax.plot(t, q[:, i] - q_des[:, i], lw=0.9)
         ax.axhline(0.0, color="0.3", lw=0.5)
@@ -83,7 +65,8 @@ def estimates_figure(
     title: str,
 ) -> Figure:
     """Three panels: the estimate β̂_π,j (kg), true value and bounds. beta_hat: (N, 3)."""
-    fig, axes = plt.subplots(1, 3, figsize=(12, 3.5), sharex=True, layout="constrained")
+    fig = Figure(figsize=(12, 3.5), layout="constrained")
+    axes = fig.subplots(1, 3, sharex=True)
     for j, ax in enumerate(axes):
         ax.plot(t, beta_hat[:, j], lw=1.0, label="estimate")
         ax.axhline(beta_true[j], color="C2", ls="--", lw=1.0, label="true")
@@ -100,7 +83,8 @@ def estimates_figure(
 
 def torques_figure(t: Array, u: Array, impacts: Sequence[float], title: str) -> Figure:
     """Nine panels of the joint torques u_i (N·m). u: (N, 9)."""
-    fig, axes = plt.subplots(3, 3, figsize=(12, 8), sharex=True, layout="constrained")
+    fig = Figure(figsize=(12, 8), layout="constrained")
+    axes = fig.subplots(3, 3, sharex=True)
     for i, ax in enumerate(axes.flat):
         ax.plot(t, u[:, i], lw=0.8)
         _mark_impacts(ax, impacts)
@@ -115,7 +99,8 @@ def torques_figure(t: Array, u: Array, impacts: Sequence[float], title: str) -> 
 def comparison_figure(runs: Mapping[str, tuple[Array, Array, Array]], title: str) -> Figure:
     """Two panels over time for each named run (t, ‖e‖∞ rad, ‖u‖₂ N·m): tracking error on a
     log scale and torque norm."""
-    fig, (ax_e, ax_u) = plt.subplots(2, 1, figsize=(10, 7), sharex=True, layout="constrained")
+    fig = Figure(figsize=(10, 7), layout="constrained")
+    ax_e, ax_u = fig.subplots(2, 1, sharex=True)
     for name, (t, e_inf, u_norm) in runs.items():
         ax_e.semilogy(t, np.maximum(e_inf, 1e-12), lw=1.0, label=name)
         ax_u.plot(t, u_norm, lw=0.8, label=name)

@@ -1,0 +1,299 @@
+"""What every paper experiment shares: its configuration base (a dataclass saved next to the
+results, loadable from TOML), the metrics record of a run, the convergence check (the same run
+at a tenth of the tolerance, or half the step), Markdown tables and atomic output.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import math
+import os
+import sys
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, TypeVar
+
+import numpy as np
+import tomli_w
+
+from arcbiped._native import InvalidParameterError
+
+if sys.version_info >= (3, 11):
+    import tomllib
+else:
+    import tomli as tomllib
+from arcbiped.config import Dopri5, Rk4, SimulationSetup, paper_setup, write_atomic
+from arcbiped.simulation import SimulationResult
+
+__all__ = [
+    "CONVERGENCE_TOLERANCE",
+    "IMPACT_WINDOW",
+    "ExperimentConfig",
+    "convergence_report",
+    "metrics_markdown",
+    "metrics_record",
+    "refined",
+    "torque_windows",
+    "write_json",
+    "write_text",
+]
+
+#: A metric "has converged" when refining the integrator moves it by at most this (absolute,
+#: in the metric's units: rad, s, N·m, kg). The measured changes are far smaller (≈1e-9 at
+#: DOPRI5 rtol 1e-8 against 1e-9, docs/work-precision.md); this bound flags a real problem.
+CONVERGENCE_TOLERANCE = 1e-6
+
+
+Config = TypeVar("Config", bound="ExperimentConfig")
+
+
+@dataclass(frozen=True)
+class ExperimentConfig:
+    """The common settings of an experiment: the setup and how long to walk.
+
+    Saved as TOML with an ``[experiment]`` table (the fields below except ``setup``) and a
+    ``[setup]`` table (:class:`~arcbiped.config.SimulationSetup`'s dict).
+    """
+
+    #: The experiment's base setup (default: the paper's Section V, ARC).
+    setup: SimulationSetup = field(default_factory=lambda: paper_setup("arc"))
+    #: Steps to walk (paper: 3).
+    steps: int = 3
+    #: Re-run at a tenth of the tolerance (half the step) and report how far metrics move.
+    convergence_check: bool = True
+
+    def experiment_dict(self) -> dict[str, Any]:
+        """The ``[experiment]`` table."""
+        out: dict[str, Any] = {}
+        for f in dataclasses.fields(self):
+            if f.name == "setup":
+                continue
+            value = getattr(self, f.name)
+            out[f.name] = (
+                [list(v) if isinstance(v, tuple) else v for v in value]
+                if isinstance(value, tuple)
+                else value
+            )
+        return out
+
+    def to_toml(self, path: str | os.PathLike[str]) -> None:
+        """Writes the configuration (experiment settings and setup) atomically."""
+        data = {"experiment": self.experiment_dict(), "setup": self.setup.to_dict()}
+        write_atomic(Path(path), tomli_w.dumps(_drop_none(data)).encode())
+
+    @classmethod
+    def from_mapping(cls: type[Config], data: Mapping[str, Any]) -> Config:
+        """From ``{"experiment": {...}, "setup": {...}}``; a mapping without these tables is
+        read as a plain setup. Unknown experiment keys raise :class:`InvalidParameterError`."""
+        if "experiment" not in data and "setup" not in data:
+            return cls(setup=SimulationSetup.from_dict(data))
+        unknown = set(data) - {"experiment", "setup"}
+        if unknown:
+            raise InvalidParameterError(f"experiment config: unknown tables {sorted(unknown)}")
+        names = {f.name for f in dataclasses.fields(cls)} - {"setup"}
+        experiment = dict(data.get("experiment", {}))
+        bad = set(experiment) - names
+        if bad:
+            raise InvalidParameterError(
+                f"experiment: unknown keys {sorted(bad)} (known: {sorted(names)})"
+            )
+        for f in dataclasses.fields(cls):
+            if f.name in experiment and isinstance(getattr(cls(), f.name), tuple):
+                experiment[f.name] = tuple(
+                    tuple(v) if isinstance(v, list) else v for v in experiment[f.name]
+                )
+        setup = SimulationSetup.from_dict(data.get("setup", {}))
+        return cls(setup=setup, **experiment)
+
+    @classmethod
+    def from_toml(cls: type[Config], path: str | os.PathLike[str]) -> Config:
+        """Reads a configuration written by :meth:`to_toml` (or a plain setup TOML)."""
+        with open(path, "rb") as f:
+            return cls.from_mapping(tomllib.load(f))
+
+    def run_setup(self) -> SimulationSetup:
+        """The setup with this experiment's step count."""
+        return self.setup.with_steps(self.steps)
+
+
+def _drop_none(d: Mapping[str, Any]) -> dict[str, Any]:
+    return {
+        k: _drop_none(v) if isinstance(v, Mapping) else v for k, v in d.items() if v is not None
+    }
+
+
+def refined(setup: SimulationSetup) -> SimulationSetup:
+    """The same setup with a tenth of the DOPRI5 tolerances, or half the RK4 step."""
+    integrator = setup.simulation.integrator
+    finer: Dopri5 | Rk4 = (
+        Dopri5(rtol=integrator.rtol / 10, atol=integrator.atol / 10)
+        if isinstance(integrator, Dopri5)
+        else Rk4(dt=integrator.dt / 2)
+    )
+    return setup.replace(simulation=dataclasses.replace(setup.simulation, integrator=finer))
+
+
+def _finite(x: float) -> float | None:
+    return float(x) if math.isfinite(x) else None
+
+
+#: The window after each impact in which chattering is measured separately, as a fraction of
+#: the step period (MODEL.md §5 claim 3: chattering "mostly right after each impact").
+IMPACT_WINDOW = 0.1
+
+
+def _total_variation_rate(t: np.ndarray, u: np.ndarray) -> float:
+    """Σ_joints Σ_k |u(t_{k+1}) − u(t_k)| / duration (N·m/s) on the recorded grid."""
+    if len(t) < 2 or t[-1] <= t[0]:
+        return math.nan
+    return float(np.abs(np.diff(u, axis=0)).sum() / (t[-1] - t[0]))
+
+
+def torque_windows(result: SimulationResult) -> dict[str, Any]:
+    """Per-step peak |u| (N·m), and the chattering index (total variation of u per second,
+    summed over joints) in the first ``IMPACT_WINDOW``·T_s after each impact against the rest
+    of the steps (step 1 starts at the initial reset, not at an impact, and is reported
+    apart)."""
+    period = result.setup.gait.step_period
+    after, rest, first = [], [], math.nan
+    peaks = []
+    for rec in result.steps:
+        mask = result.step == rec.index
+        t, u = result.t[mask], result.u[mask]
+        peaks.append(float(np.max(np.abs(u))) if len(u) else math.nan)
+        window = t <= rec.start + IMPACT_WINDOW * period
+        head, tail = (
+            _total_variation_rate(t[window], u[window]),
+            _total_variation_rate(t[~window], u[~window]),
+        )
+        if rec.index == 1:
+            first = head
+        else:
+            after.append(head)
+        rest.append(tail)
+    return {
+        "u_peak_per_step": [_finite(p) for p in peaks],
+        "chattering_after_impacts": _finite(float(np.nanmean(after))) if after else None,
+        "chattering_rest_of_steps": _finite(float(np.nanmean(rest))) if rest else None,
+        "chattering_after_initial_reset": _finite(first),
+    }
+
+
+def metrics_record(result: SimulationResult) -> dict[str, Any]:
+    """The metrics of one run as JSON-ready data (None for undefined values).
+
+    Per case at least ``outcome``, ``steps_completed``, ``e_final_inf`` (rad, per step: ‖e‖∞
+    just before each touchdown), ``u_peak`` (N·m, the largest |u_i| over all joints) and
+    ``beta_hat_final`` (kg); plus per-step RMS error (‖RMS per joint‖₂, rad), time until
+    ‖e‖∞ < 0.01 rad and settling time (s), RMS torque (‖per-joint RMS‖₂, N·m), the chattering
+    index (Σ over joints of the total variation of u per second, N·m/s), ‖β̂_π − β‖ at the end
+    (kg), step durations (s), the largest ‖f̃‖, the integrator and the wall time; and
+    :func:`torque_windows` (per-step peak torque, chattering after impacts against the rest).
+    """
+    m = result.metrics
+    steps = m["steps"]
+    return {
+        "outcome": result.outcome.kind,
+        "failure": None if result.outcome.ok else result.outcome.message,
+        "steps_completed": int(m["steps_completed"]),
+        "e_final_inf": [_finite(s["final_error_inf"]) for s in steps],
+        "rms_error": [float(np.linalg.norm(s["rms_error"])) for s in steps],
+        "step_durations": [float(s["duration"]) for s in steps],
+        "time_to_threshold": _finite(m["time_to_threshold"]),
+        "settling_time": _finite(m["settling_time"]),
+        "final_error_inf": _finite(m["final_error_inf"]),
+        "u_peak": _finite(max(m["u_peak"])),
+        "u_peak_per_joint": [_finite(u) for u in m["u_peak"]],
+        "u_rms": _finite(float(np.linalg.norm(m["u_rms"]))),
+        "chattering": _finite(float(np.sum(m["chattering"]))),
+        "beta_hat_final": [_finite(b) for b in m["beta_hat_final"]],
+        "beta_error_final": _finite(m["beta_error_final"]),
+        "unmodeled_norm_max": _finite(m["unmodeled_norm_max"]),
+        **torque_windows(result),
+        "integrator": result.integrator,
+        "rhs_evals": result.stats.rhs_evals,
+        "wall_time": result.wall_time,
+    }
+
+
+def _max_abs_diff(a: Sequence[float | None], b: Sequence[float | None]) -> float | None:
+    pairs = [(x, y) for x, y in zip(a, b, strict=False) if x is not None and y is not None]
+    if len(a) != len(b):
+        return math.inf
+    return max((abs(x - y) for x, y in pairs), default=0.0)
+
+
+def convergence_report(base: SimulationResult, finer: SimulationResult) -> dict[str, Any]:
+    """How far the metrics move when the integrator is refined (absolute changes)."""
+    a, b = metrics_record(base), metrics_record(finer)
+    changes = {
+        "impact_times": _max_abs_diff(list(base.impact_times), list(finer.impact_times)),
+        "e_final_inf": _max_abs_diff(a["e_final_inf"], b["e_final_inf"]),
+        "u_peak": _max_abs_diff([a["u_peak"]], [b["u_peak"]]),
+        "beta_hat_final": _max_abs_diff(a["beta_hat_final"], b["beta_hat_final"]),
+        "final_error_inf": _max_abs_diff([a["final_error_inf"]], [b["final_error_inf"]]),
+    }
+    worst = max((v for v in changes.values() if v is not None), default=0.0)
+    return {
+        "integrator": base.integrator,
+        "refined_integrator": finer.integrator,
+        "same_outcome": a["outcome"] == b["outcome"]
+        and a["steps_completed"] == b["steps_completed"],
+        "max_change": changes,
+        "tolerance": CONVERGENCE_TOLERANCE,
+        "converged": bool(a["outcome"] == b["outcome"] and worst <= CONVERGENCE_TOLERANCE),
+    }
+
+
+def _fmt(v: Any) -> str:
+    if v is None:
+        return "–"
+    if isinstance(v, float):
+        return f"{v:.3g}"
+    if isinstance(v, list):
+        return ", ".join(_fmt(x) for x in v)
+    return str(v)
+
+
+def metrics_markdown(records: Mapping[str, Mapping[str, Any]]) -> str:
+    """A Markdown table: one row per named run, the main metrics as columns."""
+    columns = [
+        ("outcome", "outcome"),
+        ("steps", "steps_completed"),
+        ("‖e‖∞ at step ends (rad)", "e_final_inf"),
+        ("RMS ‖e‖ per step (rad)", "rms_error"),
+        ("t(‖e‖∞<0.01) (s)", "time_to_threshold"),
+        ("peak |u| (N·m)", "u_peak"),
+        ("peak |u| per step (N·m)", "u_peak_per_step"),
+        ("RMS ‖u‖ (N·m)", "u_rms"),
+        ("chattering (N·m/s)", "chattering"),
+        ("chattering after impacts / rest (N·m/s)", "chattering_split"),
+        ("‖β̂−β‖ end (kg)", "beta_error_final"),
+        ("β̂ end (kg)", "beta_hat_final"),
+    ]
+    lines = [
+        "| run | " + " | ".join(c for c, _ in columns) + " |",
+        "|---|" + "---|" * len(columns),
+    ]
+    for name, r in records.items():
+        r = {
+            **r,
+            "chattering_split": [
+                r.get("chattering_after_impacts"),
+                r.get("chattering_rest_of_steps"),
+            ],
+        }
+        lines.append(f"| {name} | " + " | ".join(_fmt(r.get(k)) for _, k in columns) + " |")
+    return "\n".join(lines) + "\n"
+
+
+def write_json(path: Path, data: Any) -> None:
+    """Writes indented JSON atomically."""
+    write_atomic(path, (json.dumps(data, indent=2) + "\n").encode())
+
+
+def write_text(path: Path, text: str) -> None:
+    """Writes UTF-8 text atomically."""
+    write_atomic(path, text.encode())

@@ -1,0 +1,101 @@
+"""``arcbiped compare``: the four cases of MODEL.md §4.4 on one setup — Case 1 IO-PD on the
+nominal (wrong) model, Case 2 adaptive control (K_ξ = 60 I; also K_ξ = 40 I), Case 3 robust
+control with a frozen estimate, Case 4 ARC — with the same compensator, reference, initial
+state, f̃ and impact handling, and a metrics table per case.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import os
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from arcbiped.config import ControllerCase, ControllerSpec, SimulationSetup
+from arcbiped.experiments.common import (
+    ExperimentConfig,
+    metrics_markdown,
+    metrics_record,
+    write_json,
+    write_text,
+)
+from arcbiped.experiments.runner import run_all
+from arcbiped.plotting import comparison_figure, estimates_figure, save_figure
+
+__all__ = ["CompareConfig", "case_setups", "run_compare"]
+
+CASE_TITLES = {
+    "io_pd": "Case 1 IO-PD",
+    "ac": "Case 2 AC",
+    "rc": "Case 3 RC",
+    "arc": "Case 4 ARC",
+    "computed_torque": "exact computed torque",
+}
+
+
+@dataclass(frozen=True)
+class CompareConfig(ExperimentConfig):
+    """The comparison: base setup, steps, the cases, the extra AC gain."""
+
+    #: The compared cases, each with the paper's gains (MODEL.md §4.4).
+    cases: tuple[str, ...] = ("io_pd", "ac", "rc", "arc")
+    #: Also run AC with this K_ξ (MODEL.md §4.4: "also report K_ξ = 40 I"); 0: skip.
+    ac_extra_k_xi: float = 40.0
+    #: No convergence re-runs by default for the comparison (fig3 checks ARC).
+    convergence_check: bool = False
+
+
+def case_setups(cfg: CompareConfig) -> dict[str, SimulationSetup]:
+    """One setup per case: the base setup with that case's paper controller."""
+    base = cfg.run_setup()
+    out: dict[str, SimulationSetup] = {}
+    for case in cfg.cases:
+        spec = ControllerSpec.paper(case)  # type: ignore[arg-type]
+        out[CASE_TITLES.get(case, case)] = base.replace(controller=spec)
+    if cfg.ac_extra_k_xi > 0 and "ac" in cfg.cases:
+        spec = ControllerSpec.paper("ac")
+        gains = dataclasses.replace(spec.gains, k_xi=cfg.ac_extra_k_xi)
+        out[f"Case 2 AC (K_ξ = {cfg.ac_extra_k_xi:g} I)"] = base.replace(
+            controller=dataclasses.replace(spec, gains=gains)
+        )
+    return out
+
+
+def run_compare(out: str | os.PathLike[str], config: CompareConfig | None = None) -> dict[str, Any]:
+    """Runs every case (in parallel) and writes ``comparison.{png,pdf}``, the estimates of the
+    adapting cases, ``metrics.json``, ``metrics.md`` and ``config.toml`` into ``out``."""
+    cfg = CompareConfig() if config is None else config
+    out_dir = Path(out)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    setups = case_setups(cfg)
+    results = dict(zip(setups, run_all(list(setups.values()), "compare"), strict=True))
+    doc: dict[str, Any] = {
+        "experiment": "compare",
+        "cases": {name: metrics_record(r) for name, r in results.items()},
+    }
+    curves = {
+        n: (r.t, np.max(np.abs(r.error), axis=1), np.linalg.norm(r.u, axis=1))
+        for n, r in results.items()
+    }
+    save_figure(comparison_figure(curves, f"Cases 1–4, {cfg.steps} steps"), out_dir / "comparison")
+    for name, r in results.items():
+        case: ControllerCase = r.setup.controller.case
+        if case in ("ac", "arc"):
+            g = r.setup.controller.gains
+            fig = estimates_figure(
+                r.t, r.beta_hat, r.setup.robot.masses, g.beta_min, g.beta_max,
+                list(r.impact_times), f"{name}: estimates",
+            )  # fmt: skip
+            save_figure(fig, out_dir / f"estimates_{_slug(name)}")
+    write_json(out_dir / "metrics.json", doc)
+    write_text(out_dir / "metrics.md", "# Cases 1–4\n\n" + metrics_markdown(doc["cases"]))
+    cfg.to_toml(out_dir / "config.toml")
+    return doc
+
+
+def _slug(name: str) -> str:
+    ascii_name = name.lower().replace("ξ", "xi")
+    return "_".join("".join(c if c.isascii() and c.isalnum() else " " for c in ascii_name).split())

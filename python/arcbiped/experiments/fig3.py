@@ -1,0 +1,107 @@
+"""``arcbiped fig3``: the paper's Fig. 3 — ARC on the paper's setup over three steps
+(MODEL.md §4.2, §5): the nine joint-tracking panels, the parameter estimates with their true
+values and bounds, the torques; plus the metrics and a convergence check of the integrator.
+"""
+
+from __future__ import annotations
+
+import os
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from arcbiped._native import Biped
+from arcbiped.experiments.common import (
+    ExperimentConfig,
+    convergence_report,
+    metrics_markdown,
+    metrics_record,
+    refined,
+    write_json,
+    write_text,
+)
+from arcbiped.experiments.runner import run_all
+from arcbiped.plotting import (
+    estimates_figure,
+    plot_joints,
+    save_figure,
+    torques_figure,
+    tracking_error_figure,
+)
+from arcbiped.simulation import SimulationResult
+
+__all__ = ["Fig3Config", "run_fig3", "write_run_figures"]
+
+
+@dataclass(frozen=True)
+class Fig3Config(ExperimentConfig):
+    """Fig. 3: the setup (default the paper's ARC setup), steps (3), convergence check."""
+
+
+def write_run_figures(result: SimulationResult, out: Path, title: str) -> list[Path]:
+    """Tracking, tracking error, estimates (if the controller has one) and torques of one run."""
+    impacts = list(result.impact_times)
+    names = Biped().joint_names
+    paths = save_figure(
+        plot_joints(result.t, result.q, result.q_des, impacts, names, f"{title}: joint tracking"),
+        out / "tracking",
+    )
+    paths += save_figure(
+        tracking_error_figure(
+            result.t, result.q, result.q_des, impacts, f"{title}: tracking error"
+        ),
+        out / "tracking_error",
+    )
+    gains = result.setup.controller.gains
+    paths += save_figure(
+        estimates_figure(
+            result.t,
+            result.beta_hat,
+            result.setup.robot.masses,
+            gains.beta_min,
+            gains.beta_max,
+            impacts,
+            f"{title}: parameter estimates β̂_π",
+        ),
+        out / "estimates",
+    )
+    paths += save_figure(
+        torques_figure(result.t, result.u, impacts, f"{title}: joint torques"), out / "torques"
+    )
+    return paths
+
+
+def run_fig3(out: str | os.PathLike[str], config: Fig3Config | None = None) -> dict[str, Any]:
+    """Runs Fig. 3 and writes figures (PNG, PDF), ``metrics.json``, ``metrics.md`` and
+    ``config.toml`` into ``out``. Returns the metrics document."""
+    cfg = Fig3Config() if config is None else config
+    out_dir = Path(out)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    setup = cfg.run_setup()
+    setups = [setup, refined(setup)] if cfg.convergence_check else [setup]
+    results = run_all(setups, "fig3")
+    result = results[0]
+    case = setup.controller.case
+    record = metrics_record(result)
+    doc: dict[str, Any] = {"experiment": "fig3", "cases": {case: record}}
+    if cfg.convergence_check:
+        doc["convergence"] = convergence_report(result, results[1])
+    write_run_figures(result, out_dir, f"Fig. 3 ({case}, {setup.simulation.steps} steps)")
+    write_json(out_dir / "metrics.json", doc)
+    write_text(out_dir / "metrics.md", _markdown("Fig. 3", doc))
+    cfg.to_toml(out_dir / "config.toml")
+    return doc
+
+
+def _markdown(title: str, doc: dict[str, Any]) -> str:
+    text = f"# {title}\n\n" + metrics_markdown(doc["cases"])
+    conv = doc.get("convergence")
+    if conv is not None:
+        changes = ", ".join(f"{k} {v:.2e}" for k, v in conv["max_change"].items() if v is not None)
+        verdict = "converged" if conv["converged"] else "NOT converged"
+        text += (
+            f"\nIntegrator {conv['integrator']}; convergence check against "
+            f"{conv['refined_integrator']}: {verdict} (largest changes: {changes}; "
+            f"tolerance {conv['tolerance']:.0e}).\n"
+        )
+    return text

@@ -1,0 +1,98 @@
+"""``arcbiped fig4``: the paper's Fig. 4 — ARC with the extra nonlinearity of the robustness
+test, next to the nominal run. The printed term "10·(−1)^(d/2)" is garbled (MODEL.md §4.3,
+§6.3 erratum 17); it is read as a square wave d_i(t) = A (−1)^⌊t/P⌋ on every joint, run in
+variants: the main one (A = 10 N·m, P = 0.2 s, half a step; ‖f̃ + d‖ can exceed h_f = 30), one
+scaled to stay inside the bound (A = 1: ‖f̃‖ ≤ 27, ‖d‖ = 3), and the literal P = 2 s.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import os
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from arcbiped.config import SimulationSetup
+from arcbiped.experiments.common import (
+    ExperimentConfig,
+    convergence_report,
+    metrics_markdown,
+    metrics_record,
+    refined,
+    write_json,
+    write_text,
+)
+from arcbiped.experiments.fig3 import write_run_figures
+from arcbiped.experiments.runner import run_all
+from arcbiped.plotting import comparison_figure, save_figure
+
+__all__ = ["Fig4Config", "run_fig4", "variant_setups"]
+
+#: (name, amplitude N·m, period s); amplitude 0: no extra term (the nominal run).
+Variant = tuple[str, float, float]
+
+
+@dataclass(frozen=True)
+class Fig4Config(ExperimentConfig):
+    """Fig. 4: the base setup, steps, convergence check (of the main variant), variants."""
+
+    #: The runs: the first with a square wave is the main one (its figures are drawn).
+    variants: tuple[Variant, ...] = (
+        ("nominal", 0.0, 0.0),
+        ("square wave A=10 P=0.2 s", 10.0, 0.2),
+        ("square wave A=1 P=0.2 s (inside h_f)", 1.0, 0.2),
+        ("square wave A=10 P=2 s (literal)", 10.0, 2.0),
+    )
+
+
+def variant_setups(cfg: Fig4Config) -> dict[str, SimulationSetup]:
+    """One setup per variant (the base setup's baseline f̃ kept, the square wave added)."""
+    base = cfg.run_setup()
+    out = {}
+    for name, amplitude, period in cfg.variants:
+        wave = None if amplitude == 0.0 else (amplitude, period)
+        out[name] = base.replace(
+            uncertainty=dataclasses.replace(base.uncertainty, square_wave=wave)
+        )
+    return out
+
+
+def run_fig4(out: str | os.PathLike[str], config: Fig4Config | None = None) -> dict[str, Any]:
+    """Runs the variants and writes the main variant's figures, a comparison figure of all,
+    ``metrics.json``, ``metrics.md`` and ``config.toml`` into ``out``."""
+    cfg = Fig4Config() if config is None else config
+    out_dir = Path(out)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    setups = variant_setups(cfg)
+    names = list(setups)
+    main = next((n for n in names if setups[n].uncertainty.square_wave is not None), names[0])
+    runs = [setups[n] for n in names]
+    if cfg.convergence_check:
+        runs.append(refined(setups[main]))
+    results = run_all(runs, "fig4")
+    by_name = dict(zip(names, results, strict=False))
+    doc: dict[str, Any] = {
+        "experiment": "fig4",
+        "main_variant": main,
+        "cases": {n: metrics_record(r) for n, r in by_name.items()},
+    }
+    if cfg.convergence_check:
+        doc["convergence"] = convergence_report(by_name[main], results[-1])
+    steps = cfg.steps
+    write_run_figures(by_name[main], out_dir, f"Fig. 4 ({main}, {steps} steps)")
+    curves = {
+        n: (r.t, np.max(np.abs(r.error), axis=1), np.linalg.norm(r.u, axis=1))
+        for n, r in by_name.items()
+    }
+    save_figure(
+        comparison_figure(curves, f"ARC with and without the extra nonlinearity ({steps} steps)"),
+        out_dir / "variants",
+    )
+    write_json(out_dir / "metrics.json", doc)
+    text = "# Fig. 4\n\n" + metrics_markdown(doc["cases"])
+    write_text(out_dir / "metrics.md", text)
+    cfg.to_toml(out_dir / "config.toml")
+    return doc
