@@ -127,10 +127,14 @@ def _drop_none(d: Mapping[str, Any]) -> dict[str, Any]:
 def refined(setup: SimulationSetup) -> SimulationSetup:
     """The same setup with a tenth of the DOPRI5 tolerances, or half the RK4 step."""
     integrator = setup.simulation.integrator
+
+    def clean(x: float) -> float:  # 1e-10 / 10 is 1.0000000000000001e-11 in binary
+        return float(f"{x:.12g}")
+
     finer: Dopri5 | Rk4 = (
-        Dopri5(rtol=integrator.rtol / 10, atol=integrator.atol / 10)
+        Dopri5(rtol=clean(integrator.rtol / 10), atol=clean(integrator.atol / 10))
         if isinstance(integrator, Dopri5)
-        else Rk4(dt=integrator.dt / 2)
+        else Rk4(dt=clean(integrator.dt / 2))
     )
     return setup.replace(simulation=dataclasses.replace(setup.simulation, integrator=finer))
 
@@ -252,6 +256,10 @@ def _fmt(v: Any) -> str:
         return "–"
     if isinstance(v, float):
         return f"{v:.3g}"
+    if isinstance(v, list) and len(v) > 6:
+        later = [x for x in v[3:] if x is not None]
+        tail = f" (steps 4–{len(v)}: max {_fmt(max(later))})" if later else ""
+        return ", ".join(_fmt(x) for x in v[:3]) + f", …, {_fmt(v[-1])}" + tail
     if isinstance(v, list):
         return ", ".join(_fmt(x) for x in v)
     return str(v)

@@ -60,7 +60,7 @@ def claims(
     out.append({
         "claim": "1. ARC reaches good final tracking accuracy with relatively fast transient "
         "convergence.",
-        "evidence": f"ARC: ‖e‖∞ at the end of each step {_list(arc['e_final_inf'])} rad; "
+        "evidence": f"ARC: ‖e‖∞ at the end of each step {_list(arc['e_final_inf'], 6)} rad; "
         f"‖e‖∞ first below 0.01 rad after {_num(arc['time_to_threshold'])} s; best final error "
         f"of the completed cases {best_final:.3g} rad ("
         + "; ".join(_outcome_and_final(k, v) for k, v in others.items())
@@ -128,7 +128,13 @@ def _num(v: Any) -> str:
     return "–" if v is None or (isinstance(v, float) and not math.isfinite(v)) else f"{v:.3g}"
 
 
-def _list(values: list[Any]) -> str:
+def _list(values: list[Any], limit: int = 0) -> str:
+    """``[a, b, c]``; with a limit, a long list shows its first entries, its last and the
+    largest of the rest."""
+    if limit and len(values) > limit:
+        rest = [v for v in values[3:] if v is not None]
+        shown = ", ".join(_num(v) for v in values[:3])
+        return f"[{shown}, …, {_num(values[-1])}] (steps 4–{len(values)}: max {_num(max(rest))})"
     return "[" + ", ".join(_num(v) for v in values) + "]"
 
 
