@@ -430,7 +430,7 @@ class Sampled:
 class FailureLimits:
     """The limits beyond which a run is a failure (MODEL.md §3.2)."""
 
-    #: Fallen when the stance hip is lower than this, m. Default 0.30.
+    #: Fallen when the stance hip is lower than this, m. Default 0.30 (negative: never).
     min_hip_height: float = 0.30
     #: Scuff when the swing foot is this far below ground before the guard arms, m.
     scuff_depth: float = 0.005

@@ -639,11 +639,7 @@ pub fn setup_from_dict(value: &Bound<'_, PyAny>) -> PyResult<Setup> {
         }
         if let Some(l) = m.section("limits", &LIMIT_KEYS)? {
             let lim = &mut cfg.limits;
-            l.f64(
-                "min_hip_height",
-                Check::NonNegative,
-                &mut lim.min_hip_height,
-            )?;
+            l.f64("min_hip_height", Check::Finite, &mut lim.min_hip_height)?;
             l.f64("scuff_depth", Check::Positive, &mut lim.scuff_depth)?;
             l.f64(
                 "min_step_fraction",

@@ -218,8 +218,8 @@ fn rk4_with_a_huge_step_on_arc_diverges() {
     setup.simulation.integrator = IntegratorChoice::Rk4 { dt: 1e-2 };
     let r = setup.run().unwrap();
     expect_failure(&r, FailureKind::Fell, (0.06, 0.08));
-    setup.simulation.limits.min_hip_height = 0.0;
-    setup.simulation.limits.scuff_depth = 1e6;
+    setup.simulation.limits.min_hip_height = -1e9;
+    setup.simulation.limits.scuff_depth = 1e9;
     setup.gait_options.guard_arm_fraction = 0.99;
     let r = setup.run().unwrap();
     let f = expect_failure(&r, FailureKind::Diverged, (0.06, 0.5));

@@ -86,7 +86,8 @@ pub enum ControlTiming {
 /// The limits beyond which a run is a failure (MODEL.md §3.2 and issue text).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct FailureLimits {
-    /// The robot has fallen when the stance hip drops below this height (m). Default 0.30.
+    /// The robot has fallen when the stance hip drops below this height (m). Default 0.30;
+    /// a negative height disables the fall guard.
     pub min_hip_height: f64,
     /// The swing foot scuffs when it is this far below the ground before the touchdown guard
     /// is armed (m). Default 0.005.

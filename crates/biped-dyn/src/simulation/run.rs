@@ -109,8 +109,8 @@ pub(crate) fn validate(config: &SimulationConfig) -> Result<(), SimulationSetupE
     check_setting(
         "min_hip_height",
         l.min_hip_height,
-        l.min_hip_height >= 0.0,
-        "non-negative (m)",
+        true,
+        "finite (m; a negative height never trips the fall guard)",
     )?;
     check_setting(
         "scuff_depth",
