@@ -66,13 +66,18 @@
 //!   forward dynamics, so the debug tests use 0.1 s horizons and the full-step study is
 //!   `#[ignore]`d (release: 2 s). No profile was changed.
 
+mod closed_loop;
 mod compare;
+mod contact_plant;
 mod plant;
 
 pub use compare::{
     Gap, Hold, TorqueHistory, TorqueLaw, Trajectory, compare_with_reference, rapier_trajectory,
     reference_trajectory, symplectic_euler_trajectory,
 };
+
+pub use closed_loop::{TouchdownRecord, WalkError, WalkOptions, WalkResult, walk_on_rapier};
+pub use contact_plant::{CONTACT_NDOFS, ContactOptions, ContactPlant, ankle_rate_map, leg_index};
 pub use plant::{PlantOptions, RapierPlant};
 
 /// Why a plant could not be built or stepped.

@@ -124,7 +124,7 @@ struct LinkData {
 
 /// Mass, centre of mass and inertia about the centre of mass from an inertia about the body
 /// origin: c = h / m, Ī_C = Ī_O − m (|c|² 1 − c cᵀ). Massless bodies give (0, 0, 0).
-fn com_form(inertia: &Inertia) -> (f64, Vector3<f64>, Matrix3<f64>) {
+pub(crate) fn com_form(inertia: &Inertia) -> (f64, Vector3<f64>, Matrix3<f64>) {
     match inertia.com() {
         Some(c) => {
             let shift = (Matrix3::identity() * c.norm_squared() - c * c.transpose()) * inertia.mass;
@@ -159,11 +159,11 @@ fn read_links(biped: &Biped) -> Result<Vec<LinkData>, PlantError> {
     Ok(links)
 }
 
-fn vec3(v: &Vector3<f64>) -> Vector {
+pub(crate) fn vec3(v: &Vector3<f64>) -> Vector {
     Vector::new(v.x, v.y, v.z)
 }
 
-fn mat3(m: &Matrix3<f64>) -> Matrix {
+pub(crate) fn mat3(m: &Matrix3<f64>) -> Matrix {
     Matrix::from_cols(
         Vector::new(m[(0, 0)], m[(1, 0)], m[(2, 0)]),
         Vector::new(m[(0, 1)], m[(1, 1)], m[(2, 1)]),
