@@ -23,6 +23,7 @@ __all__ = [
     "run_summaries",
     "simulate",
     "simulate_batch",
+    "simulate_rapier",
 ]
 
 __version__: str
@@ -184,6 +185,9 @@ def run_summaries(setups: list[dict[str, Any]]) -> list[dict[str, Any]]:
 
 def simulate(setup: dict[str, Any]) -> dict[str, Any]:
     """Runs one hybrid walking simulation (GIL released); returns the result dict."""
+
+def simulate_rapier(setup: dict[str, Any], dt: float = 1e-5) -> dict[str, Any]:
+    """Runs the setup on the rapier plant (Tier B) and returns the ``simulate`` dict + ``plant``."""
 
 def simulate_batch(setups: list[dict[str, Any]]) -> list[dict[str, Any]]:
     """Runs several simulations in parallel; returns the result dicts in order."""

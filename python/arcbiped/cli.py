@@ -112,6 +112,10 @@ def _cmd_experiment(args: argparse.Namespace) -> int:
     config = config_type() if args.config is None else config_type.from_toml(args.config)
     if args.steps is not None:
         config = dataclasses.replace(config, steps=args.steps)
+    if args.plant is not None:
+        config = dataclasses.replace(config, plant=args.plant)
+    if args.rapier_dt is not None:
+        config = dataclasses.replace(config, rapier_dt=args.rapier_dt)
     print(f"arcbiped {args.command}: {config.steps} steps -> {args.out}", flush=True)
     doc = run(args.out, config)
     from pathlib import Path
@@ -150,6 +154,19 @@ def _add_experiments(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -
             default=None,
             metavar="FILE",
             help="experiment TOML ([experiment] and [setup] tables) or a plain setup TOML",
+        )
+        p.add_argument(
+            "--plant",
+            choices=("biped-dyn", "rapier"),
+            default=None,
+            help="arcbiped's hybrid model (default) or the independent rapier plant",
+        )
+        p.add_argument(
+            "--rapier-dt",
+            type=float,
+            default=None,
+            metavar="S",
+            help="rapier's step and control period (default 1e-5 s)",
         )
         p.set_defaults(func=_cmd_experiment)
     results = sub.add_parser(

@@ -36,6 +36,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from arcbiped import _native
+from arcbiped._native import InvalidParameterError
 from arcbiped.config import ControllerCase, SimulationSetup, paper_setup
 
 __all__ = [
@@ -220,6 +221,10 @@ class SimulationResult:
     #: (per step: ``rms_error`` (9, rad), ``final_error_inf``, ``duration``,
     #: ``planned_duration``, ``error_jump`` and ``rate_error_jump`` (before/after the impact)).
     metrics: dict[str, Any]
+    #: The plant: None for arcbiped's own (biped-dyn) plant; for ``plant="rapier"`` a dict with
+    #: ``name``, ``dt``, per-step ``slip``/``sink`` (m) and ``touchdowns`` (rapier's post-impact
+    #: rates and impulses next to arcbiped's impact map at rapier's pre-impact state).
+    plant: dict[str, Any] | None = None
     #: Wall-clock time of the native call, s (0 inside a batch: see ``simulate_many``).
     wall_time: float = 0.0
 
@@ -252,6 +257,7 @@ class SimulationResult:
             ),
             setup=setup,
             metrics=dict(d["metrics"]),
+            plant=None if d.get("plant") is None else dict(d["plant"]),
             wall_time=wall_time,
         )
 
@@ -336,17 +342,27 @@ def _resolve(setup: SimulationSetup | None, steps: int | None) -> SimulationSetu
     return s if steps is None else s.with_steps(steps)
 
 
+Plant = Literal["biped-dyn", "rapier"]
+
+
 def simulate(
     setup: SimulationSetup | None = None,
     *,
     steps: int | None = None,
     case: ControllerCase | None = None,
+    plant: Plant = "biped-dyn",
+    rapier_dt: float = 1e-5,
 ) -> SimulationResult:
     """Runs one hybrid walking simulation.
 
     :param setup: the experiment (None: :func:`~arcbiped.config.paper_setup` ``("arc")``).
     :param steps: overrides ``setup.simulation.steps``.
     :param case: overrides the controller case (keeping the setup's gains).
+    :param plant: ``"biped-dyn"`` (arcbiped's hybrid model: exact impact map, DOPRI5) or
+        ``"rapier"`` (the independent rapier plant: free root, contact impacts, a held
+        stance foot; the controller still uses arcbiped's own model).
+    :param rapier_dt: rapier's step and the control period there (s); the paper's gains need
+        ≤ 5e-5 s.
     :raises InvalidParameterError: invalid settings, unbuildable gains or gait.
     :raises ShapeError: a list or matrix of the wrong length.
     """
@@ -354,7 +370,12 @@ def simulate(
     if case is not None:
         s = s.replace(controller=dataclasses.replace(s.controller, case=case))
     start = time.perf_counter()
-    d = _native.simulate(s.to_dict())
+    if plant == "rapier":
+        d = _native.simulate_rapier(s.to_dict(), rapier_dt)
+    elif plant == "biped-dyn":
+        d = _native.simulate(s.to_dict())
+    else:
+        raise InvalidParameterError(f"plant: expected 'biped-dyn' or 'rapier', got {plant!r}")
     return SimulationResult.from_native(d, s, time.perf_counter() - start)
 
 

@@ -9,6 +9,7 @@ pub mod conv;
 pub mod errors;
 pub mod gait;
 pub mod metrics;
+pub mod rapier;
 pub mod setup;
 pub mod simulation;
 
@@ -84,5 +85,6 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(simulation::simulate, m)?)?;
     m.add_function(wrap_pyfunction!(simulation::simulate_batch, m)?)?;
     m.add_function(wrap_pyfunction!(metrics::run_summaries, m)?)?;
+    m.add_function(wrap_pyfunction!(rapier::simulate_rapier, m)?)?;
     Ok(())
 }

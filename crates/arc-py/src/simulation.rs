@@ -161,7 +161,7 @@ fn run_err(py: Python<'_>, err: &RunError, prefix: &str) -> PyErr {
 }
 
 /// The result dict with its `metrics` (computed against the true masses `beta`).
-fn with_metrics(
+pub(crate) fn with_metrics(
     py: Python<'_>,
     r: SimulationResult,
     beta: [f64; NPARAMS],

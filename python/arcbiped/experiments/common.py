@@ -25,7 +25,8 @@ if sys.version_info >= (3, 11):
 else:
     import tomli as tomllib
 from arcbiped.config import Dopri5, Rk4, SimulationSetup, paper_setup, write_atomic
-from arcbiped.simulation import SimulationResult
+from arcbiped.experiments.runner import run_all
+from arcbiped.simulation import Plant, SimulationResult
 
 __all__ = [
     "CONVERGENCE_TOLERANCE",
@@ -63,6 +64,33 @@ class ExperimentConfig:
     steps: int = 3
     #: Re-run at a tenth of the tolerance (half the step) and report how far metrics move.
     convergence_check: bool = True
+    #: The plant: "biped-dyn" (arcbiped's hybrid model) or "rapier" (the independent plant).
+    plant: str = "biped-dyn"
+    #: rapier's step and control period (s), for ``plant = "rapier"``.
+    rapier_dt: float = 1e-5
+
+    def run(self, setups: Sequence[SimulationSetup], label: str) -> list[SimulationResult]:
+        """Runs the setups on this experiment's plant (in parallel, with progress)."""
+        if self.plant not in ("biped-dyn", "rapier"):
+            raise InvalidParameterError(
+                f"plant: expected 'biped-dyn' or 'rapier', got {self.plant!r}"
+            )
+        plant: Plant = "rapier" if self.plant == "rapier" else "biped-dyn"
+        return run_all(setups, label, plant=plant, rapier_dt=self.rapier_dt)
+
+    def run_checked(
+        self, setups: Sequence[SimulationSetup], check: SimulationSetup, label: str
+    ) -> tuple[list[SimulationResult], SimulationResult | None]:
+        """Runs ``setups`` and, with ``convergence_check``, ``check`` once more refined: a
+        tenth of the DOPRI5 tolerance (half the RK4 step) on biped-dyn, half of ``rapier_dt``
+        on rapier. Returns the results and the refined run (None without the check)."""
+        if not self.convergence_check:
+            return self.run(setups, label), None
+        if self.plant == "rapier":
+            finer = dataclasses.replace(self, rapier_dt=self.rapier_dt / 2)
+            return self.run(setups, label), finer.run([check], f"{label} (refined)")[0]
+        results = self.run([*setups, refined(check)], label)
+        return results[:-1], results[-1]
 
     def experiment_dict(self) -> dict[str, Any]:
         """The ``[experiment]`` table."""

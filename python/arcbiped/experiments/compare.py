@@ -22,7 +22,6 @@ from arcbiped.experiments.common import (
     write_json,
     write_text,
 )
-from arcbiped.experiments.runner import run_all
 from arcbiped.plotting import comparison_figure, estimates_figure, save_figure
 
 __all__ = ["CompareConfig", "case_setups", "run_compare"]
@@ -71,7 +70,7 @@ def run_compare(out: str | os.PathLike[str], config: CompareConfig | None = None
     out_dir = Path(out)
     out_dir.mkdir(parents=True, exist_ok=True)
     setups = case_setups(cfg)
-    results = dict(zip(setups, run_all(list(setups.values()), "compare"), strict=True))
+    results = dict(zip(setups, cfg.run(list(setups.values()), "compare"), strict=True))
     doc: dict[str, Any] = {
         "experiment": "compare",
         "cases": {name: metrics_record(r) for name, r in results.items()},

@@ -16,11 +16,9 @@ from arcbiped.experiments.common import (
     convergence_report,
     metrics_markdown,
     metrics_record,
-    refined,
     write_json,
     write_text,
 )
-from arcbiped.experiments.runner import run_all
 from arcbiped.plotting import (
     estimates_figure,
     plot_joints,
@@ -78,14 +76,15 @@ def run_fig3(out: str | os.PathLike[str], config: Fig3Config | None = None) -> d
     out_dir = Path(out)
     out_dir.mkdir(parents=True, exist_ok=True)
     setup = cfg.run_setup()
-    setups = [setup, refined(setup)] if cfg.convergence_check else [setup]
-    results = run_all(setups, "fig3")
+    results, finer = cfg.run_checked([setup], setup, "fig3")
     result = results[0]
     case = setup.controller.case
     record = metrics_record(result)
     doc: dict[str, Any] = {"experiment": "fig3", "cases": {case: record}}
-    if cfg.convergence_check:
-        doc["convergence"] = convergence_report(result, results[1])
+    if finer is not None:
+        doc["convergence"] = convergence_report(result, finer)
+    if result.plant is not None:
+        doc["plant"] = result.plant
     write_run_figures(result, out_dir, f"Fig. 3 ({case}, {setup.simulation.steps} steps)")
     write_json(out_dir / "metrics.json", doc)
     write_text(out_dir / "metrics.md", _markdown("Fig. 3", doc))

@@ -21,12 +21,10 @@ from arcbiped.experiments.common import (
     convergence_report,
     metrics_markdown,
     metrics_record,
-    refined,
     write_json,
     write_text,
 )
 from arcbiped.experiments.fig3 import write_run_figures
-from arcbiped.experiments.runner import run_all
 from arcbiped.plotting import comparison_figure, save_figure
 
 __all__ = ["Fig4Config", "run_fig4", "variant_setups"]
@@ -69,18 +67,15 @@ def run_fig4(out: str | os.PathLike[str], config: Fig4Config | None = None) -> d
     setups = variant_setups(cfg)
     names = list(setups)
     main = next((n for n in names if setups[n].uncertainty.square_wave is not None), names[0])
-    runs = [setups[n] for n in names]
-    if cfg.convergence_check:
-        runs.append(refined(setups[main]))
-    results = run_all(runs, "fig4")
-    by_name = dict(zip(names, results, strict=False))
+    results, finer = cfg.run_checked([setups[n] for n in names], setups[main], "fig4")
+    by_name = dict(zip(names, results, strict=True))
     doc: dict[str, Any] = {
         "experiment": "fig4",
         "main_variant": main,
         "cases": {n: metrics_record(r) for n, r in by_name.items()},
     }
-    if cfg.convergence_check:
-        doc["convergence"] = convergence_report(by_name[main], results[-1])
+    if finer is not None:
+        doc["convergence"] = convergence_report(by_name[main], finer)
     steps = cfg.steps
     write_run_figures(by_name[main], out_dir, f"Fig. 4 ({main}, {steps} steps)")
     curves = {

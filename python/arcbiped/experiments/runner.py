@@ -17,15 +17,17 @@ from concurrent.futures import TimeoutError as FutureTimeout
 from tqdm import tqdm
 
 from arcbiped.config import SimulationSetup
-from arcbiped.simulation import SimulationResult, simulate
+from arcbiped.simulation import Plant, SimulationResult, simulate
 
 __all__ = ["run_all", "run_one"]
 
 
-def run_one(setup: SimulationSetup, label: str) -> SimulationResult:
+def run_one(
+    setup: SimulationSetup, label: str, plant: Plant = "biped-dyn", rapier_dt: float = 1e-5
+) -> SimulationResult:
     """One run in a worker thread, with an elapsed-time bar for runs longer than a second."""
     with ThreadPoolExecutor(max_workers=1) as pool:
-        future = pool.submit(simulate, setup)
+        future = pool.submit(simulate, setup, plant=plant, rapier_dt=rapier_dt)
         start = time.perf_counter()
         try:
             return future.result(timeout=1.0)
@@ -38,7 +40,12 @@ def run_one(setup: SimulationSetup, label: str) -> SimulationResult:
         return future.result()
 
 
-def run_all(setups: Sequence[SimulationSetup], label: str) -> list[SimulationResult]:
+def run_all(
+    setups: Sequence[SimulationSetup],
+    label: str,
+    plant: Plant = "biped-dyn",
+    rapier_dt: float = 1e-5,
+) -> list[SimulationResult]:
     """Runs every setup (in parallel threads, one per core) with a bar counting finished
     runs; results in input order."""
     workers = max(1, min(len(setups), os.cpu_count() or 1))
@@ -47,7 +54,10 @@ def run_all(setups: Sequence[SimulationSetup], label: str) -> list[SimulationRes
         ThreadPoolExecutor(max_workers=workers) as pool,
         tqdm(total=len(setups), desc=label, unit="run", file=sys.stderr, leave=False) as bar,
     ):
-        futures = {pool.submit(simulate, s): i for i, s in enumerate(setups)}
+        futures = {
+            pool.submit(simulate, s, plant=plant, rapier_dt=rapier_dt): i
+            for i, s in enumerate(setups)
+        }
         for future in as_completed(futures):
             results[futures[future]] = future.result()
             bar.update(1)
