@@ -48,13 +48,18 @@ def test_exceptions_pickle(cls: type[Exception]) -> None:
 
 #: Public names implemented in Python (the typed front end over the native calls).
 PYTHON_NAMES = {
+    "Certificate",
+    "CertificateOptions",
+    "GainScan",
     "Gait",
     "Outcome",
     "SimulationResult",
     "SimulationSetup",
     "StepRecord",
     "paper_setup",
+    "certify",
     "run_summaries",
+    "scan_gains",
     "simulate",
     "simulate_many",
 }

@@ -17,6 +17,7 @@ from arcbiped._native import (
     __version__,
     mirror,
 )
+from arcbiped.certificate import Certificate, CertificateOptions, GainScan, certify, scan_gains
 from arcbiped.config import SimulationSetup, paper_setup
 from arcbiped.simulation import (
     Gait,
@@ -31,6 +32,9 @@ from arcbiped.simulation import (
 __all__ = [
     "ArcError",
     "Biped",
+    "Certificate",
+    "CertificateOptions",
+    "GainScan",
     "Gait",
     "InvalidParameterError",
     "NonFiniteError",
@@ -42,9 +46,11 @@ __all__ = [
     "SimulationSetup",
     "StepRecord",
     "__version__",
+    "certify",
     "mirror",
     "paper_setup",
     "run_summaries",
+    "scan_gains",
     "simulate",
     "simulate_many",
 ]

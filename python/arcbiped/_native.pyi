@@ -15,12 +15,14 @@ __all__ = [
     "ShapeError",
     "SimulationError",
     "__version__",
+    "certify",
     "check_batch",
     "check_vector",
     "mirror",
     "normalize_setup",
     "paper_setup",
     "run_summaries",
+    "scan_gains",
     "simulate",
     "simulate_batch",
 ]
@@ -187,3 +189,15 @@ def simulate(setup: dict[str, Any]) -> dict[str, Any]:
 
 def simulate_batch(setups: list[dict[str, Any]]) -> list[dict[str, Any]]:
     """Runs several simulations in parallel; returns the result dicts in order."""
+
+def certify(setup: dict[str, Any], options: dict[str, Any] | None = None) -> dict[str, Any]:
+    """Simulates a setup (GIL released) and computes its Theorem 1 certificate (nested dict,
+    as ``arcbiped.certificate.Certificate.to_dict``, with the Rust Markdown and JSON)."""
+
+def scan_gains(
+    setup: dict[str, Any],
+    omegas: list[float],
+    k_xis: list[float],
+    options: dict[str, Any] | None = None,
+) -> dict[str, Any]:
+    """Simulates a setup and scans ω_c × k_ξ on its impacts: best (C6) margins per point."""

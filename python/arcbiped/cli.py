@@ -93,6 +93,45 @@ def _cmd_walk(args: argparse.Namespace) -> int:
     return 0 if result.outcome.ok else 1
 
 
+def _cmd_certify(args: argparse.Namespace) -> int:
+    import sys
+
+    from arcbiped import ArcError
+    from arcbiped.config import SimulationSetup
+    from arcbiped.experiments.certify import run_certify
+
+    try:
+        setup = None if args.config is None else SimulationSetup.from_toml(args.config)
+        run_certify(args.out, setup, steps=args.steps, scan=args.scan)
+    except ArcError as err:
+        print(f"arcbiped certify: error: {err}", file=sys.stderr)
+        return 2
+    return 0
+
+
+def _add_certify(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
+    cert = sub.add_parser(
+        "certify",
+        help="check Theorem 1 (conditions C5, C6 and inequality (45)) on a setup's run",
+        description="Simulates the setup (default: the paper's ARC setup, 3 steps) and "
+        "computes the Theorem 1 certificate under the paper's printed bound and the "
+        "corrected composite one (docs/theorem1.md). Writes certificate.md, "
+        "certificate.json, lyapunov.png/pdf and config.toml into --out; with --scan also "
+        "gain_scan.md/json and the re-certification of a passing nearby gain set in "
+        "recertified/. Prints whether the certificate holds; exit code 0 whether or not it "
+        "holds, 2 for an invalid setup.",
+    )
+    cert.add_argument("--out", required=True, metavar="DIR", help="output directory")
+    cert.add_argument("--config", default=None, metavar="FILE", help="a setup TOML file")
+    cert.add_argument("--steps", type=int, default=None, metavar="N", help="steps (default 3)")
+    cert.add_argument(
+        "--scan",
+        action="store_true",
+        help="also scan ω_c × k_ξ and re-certify a passing candidate on its own run",
+    )
+    cert.set_defaults(func=_cmd_certify)
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser with every subcommand registered."""
     parser = argparse.ArgumentParser(
@@ -120,6 +159,7 @@ def build_parser() -> argparse.ArgumentParser:
         help="controller case with the paper's gains (default computed_torque)",
     )
     walk.set_defaults(func=_cmd_walk)
+    _add_certify(sub)
     return parser
 
 

@@ -5,6 +5,7 @@
 //! maps the error (via [`errors`]); no math lives here.
 
 pub mod biped;
+pub mod certificate;
 pub mod conv;
 pub mod errors;
 pub mod gait;
@@ -84,5 +85,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(simulation::simulate, m)?)?;
     m.add_function(wrap_pyfunction!(simulation::simulate_batch, m)?)?;
     m.add_function(wrap_pyfunction!(metrics::run_summaries, m)?)?;
+    m.add_function(wrap_pyfunction!(certificate::certify, m)?)?;
+    m.add_function(wrap_pyfunction!(certificate::scan_gains, m)?)?;
     Ok(())
 }

@@ -436,12 +436,32 @@ pub fn evaluate_gains(
     ))
 }
 
-fn attach_trace(
-    rc: &mut RateCertificate,
+/// Checks, before anything is simulated, that `gains` have the structure the certificate needs:
+/// A_c, B_c, C_c, D_c and K_ξ scalar multiples of I, and a finite β_M.
+///
+/// # Errors
+/// [`CertificateError::Data`] naming the offending gain.
+pub fn check_gains(gains: &ArcGains) -> Result<(), CertificateError> {
+    per_joint(gains)?;
+    gains
+        .beta_m()
+        .map_err(|e| CertificateError::Data(e.to_string()))?;
+    Ok(())
+}
+
+/// The V_t trace of the run under `rc`'s Lyapunov function (its σ and P_z′ block, μ = 1): the
+/// per-sample V_z, V_ξ, V_t and the pre-/post-impact sequences that the (45) check of `rc` used.
+/// `rc` must come from [`certify`] / [`certify_analysis`] on the same `setup`, `result` and
+/// `analysis`.
+///
+/// # Errors
+/// Dynamics or reset-map errors.
+pub fn trace_of(
+    rc: &RateCertificate,
     setup: &Setup,
     result: &SimulationResult,
     analysis: &Analysis,
-) -> Result<(), CertificateError> {
+) -> Result<LyapunovTrace, CertificateError> {
     let g = &setup.controller.gains;
     let w = TraceWeights {
         sigma: rc.sigma,
@@ -450,7 +470,16 @@ fn attach_trace(
         c_c: g.c_c.clone(),
         d_c: g.d_c.clone(),
     };
-    let tr = lyapunov_trace(setup.plant, result, &analysis.contexts, &w)?;
+    lyapunov_trace(setup.plant, result, &analysis.contexts, &w)
+}
+
+fn attach_trace(
+    rc: &mut RateCertificate,
+    setup: &Setup,
+    result: &SimulationResult,
+    analysis: &Analysis,
+) -> Result<(), CertificateError> {
+    let tr = trace_of(rc, setup, result, analysis)?;
     rc.steps = check_45(&tr, &rc.bounds);
     rc.violations_45 = rc.steps.iter().filter(|s| !s.holds).count();
     rc.continuous = check_continuous(&tr, &rc.bounds);
