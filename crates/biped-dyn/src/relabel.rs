@@ -102,28 +102,46 @@ fn unit((index, sign): (usize, f64)) -> Vector3<f64> {
     v
 }
 
-/// World orientation (body → world) of the swing shank at q: the product of the nine joint
-/// rotations. Independent of the stance side and the geometry.
+/// World orientations R_k (body → world) and world angular velocities ω_k = Σ_{j≤k} R_j a_j q̇_j
+/// of the nine bodies of the chain (k in q order) at (q, q̇). Independent of the stance side and
+/// the geometry (every joint is a rotation about a coordinate axis of its parent body).
 #[must_use]
-pub fn swing_shank_rotation(q: &[f64; NDOF]) -> Matrix3<f64> {
-    AXES.iter()
-        .zip(q)
-        .fold(Matrix3::identity(), |r, (&axis, &qi)| {
-            r * axis_rotation(axis, qi)
-        })
-}
-
-/// World angular velocity (rad/s) of the swing shank at (q, q̇): Σ_k (R_k a_k) q̇_k, with R_k the
-/// world orientation of body k and a_k its joint axis.
-#[must_use]
-pub fn swing_shank_angular_velocity(q: &[f64; NDOF], qd: &[f64; NDOF]) -> Vector3<f64> {
+pub fn chain_kinematics(
+    q: &[f64; NDOF],
+    qd: &[f64; NDOF],
+) -> ([Matrix3<f64>; NDOF], [Vector3<f64>; NDOF]) {
     let mut r = Matrix3::identity();
     let mut omega = Vector3::zeros();
+    let mut rotations = [Matrix3::identity(); NDOF];
+    let mut rates = [Vector3::zeros(); NDOF];
     for k in 0..NDOF {
         r *= axis_rotation(AXES[k], q[k]);
         omega += r * unit(AXES[k]) * qd[k];
+        rotations[k] = r;
+        rates[k] = omega;
     }
-    omega
+    (rotations, rates)
+}
+
+/// World orientation (body → world) of the swing shank at q: the product of the nine joint
+/// rotations.
+#[must_use]
+pub fn swing_shank_rotation(q: &[f64; NDOF]) -> Matrix3<f64> {
+    chain_kinematics(q, &[0.0; NDOF]).0[NDOF - 1]
+}
+
+/// World angular velocity (rad/s) of the swing shank at (q, q̇).
+#[must_use]
+pub fn swing_shank_angular_velocity(q: &[f64; NDOF], qd: &[f64; NDOF]) -> Vector3<f64> {
+    chain_kinematics(q, qd).1[NDOF - 1]
+}
+
+/// The ankle map A(q1, q2) = [ẑ, Rz(q1)x̂, Rz(q1)Rx(q2)ŷ], ω_shank = A [q̇1, q̇2, q̇3].
+#[must_use]
+pub fn ankle_rate_map(q1: f64, q2: f64) -> Matrix3<f64> {
+    let a2 = rz(q1) * Vector3::x();
+    let a3 = rz(q1) * rx(q2) * Vector3::y();
+    Matrix3::from_columns(&[Vector3::z(), a2, a3])
 }
 
 fn gimbal_error(cos_q2: f64) -> DynamicsError {

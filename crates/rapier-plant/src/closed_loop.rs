@@ -26,7 +26,6 @@ use arc_core::control::uncertainty::{
 };
 use arc_core::control::{Controller, ReferenceSample};
 use biped_dyn::gait::Gait;
-use biped_dyn::integrator::Stats;
 use biped_dyn::simulation::{
     FailureKind, ImpactReset, Outcome, Setup, SimulationFailure, SimulationResult, StepRecord,
 };
@@ -252,27 +251,13 @@ pub fn walk_on_rapier(setup: &Setup, options: &WalkOptions) -> Result<WalkResult
     };
     let ctrl_len = controller.state_len();
     let mut log = Log {
-        r: SimulationResult {
-            t: Vec::new(),
-            q: Vec::new(),
-            qd: Vec::new(),
-            q_des: Vec::new(),
-            qd_des: Vec::new(),
-            u: Vec::new(),
-            controller_state: Vec::new(),
-            controller_state_len: ctrl_len,
-            beta_hat: Vec::new(),
-            unmodeled_norm: Vec::new(),
-            side: Vec::new(),
-            step: Vec::new(),
-            steps: Vec::new(),
-            outcome: Outcome::Completed,
-            stats: Stats::default(),
-            integrator: format!(
+        r: SimulationResult::empty(
+            ctrl_len,
+            format!(
                 "rapier3d-f64 contact plant, dt={dt:e} s, {} substep(s), {} PGS iterations",
                 options.contact.substeps, options.contact.pgs_iterations
             ),
-        },
+        ),
     };
     let mut out = WalkResult {
         result: log.r.clone(),

@@ -199,71 +199,8 @@ fn na_vec(v: Vector) -> Vector3<f64> {
     Vector3::new(v.x, v.y, v.z)
 }
 
-fn rx(theta: f64) -> Matrix3<f64> {
-    let (s, c) = theta.sin_cos();
-    Matrix3::new(1.0, 0.0, 0.0, 0.0, c, -s, 0.0, s, c)
-}
-
-fn ry(theta: f64) -> Matrix3<f64> {
-    let (s, c) = theta.sin_cos();
-    Matrix3::new(c, 0.0, s, 0.0, 1.0, 0.0, -s, 0.0, c)
-}
-
-fn rz(theta: f64) -> Matrix3<f64> {
-    let (s, c) = theta.sin_cos();
-    Matrix3::new(c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0)
-}
-
-/// The stance chain's joint axes in q order (the table of `docs/conventions.md`).
-const AXES: [(usize, f64); NDOF] = [
-    (2, 1.0),
-    (0, 1.0),
-    (1, 1.0),
-    (1, -1.0),
-    (1, -1.0),
-    (0, -1.0),
-    (0, 1.0),
-    (1, 1.0),
-    (1, 1.0),
-];
-
-fn axis_rotation((index, sign): (usize, f64), theta: f64) -> Matrix3<f64> {
-    match index {
-        0 => rx(sign * theta),
-        1 => ry(sign * theta),
-        _ => rz(sign * theta),
-    }
-}
-
-/// Cumulative world rotations R_k of the stance chain's bodies and the world angular
-/// velocities ω_k (k = 0..8) at (q, q̇).
-fn chain_kinematics(
-    q: &[f64; NDOF],
-    qd: &[f64; NDOF],
-) -> ([Matrix3<f64>; NDOF], [Vector3<f64>; NDOF]) {
-    let mut r = Matrix3::identity();
-    let mut omega = Vector3::zeros();
-    let mut rs = [Matrix3::identity(); NDOF];
-    let mut ws = [Vector3::zeros(); NDOF];
-    for k in 0..NDOF {
-        r *= axis_rotation(AXES[k], q[k]);
-        let mut a = Vector3::zeros();
-        a[AXES[k].0] = AXES[k].1;
-        omega += r * a * qd[k];
-        rs[k] = r;
-        ws[k] = omega;
-    }
-    (rs, ws)
-}
-
-/// The ankle map A(q1, q2) = [ẑ, Rz(q1)x̂, Rz(q1)Rx(q2)ŷ] (ω_shank = A q̇_{1..3}).
-#[must_use]
-pub fn ankle_rate_map(q1: f64, q2: f64) -> Matrix3<f64> {
-    let a1 = Vector3::z();
-    let a2 = rz(q1) * Vector3::x();
-    let a3 = rz(q1) * rx(q2) * Vector3::y();
-    Matrix3::from_columns(&[a1, a2, a3])
-}
+pub use biped_dyn::relabel::ankle_rate_map;
+use biped_dyn::relabel::chain_kinematics;
 
 fn knee_angle(r_thigh: &Matrix3<f64>, r_shank: &Matrix3<f64>) -> f64 {
     let rel = r_thigh.transpose() * r_shank;

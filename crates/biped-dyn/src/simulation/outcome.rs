@@ -152,3 +152,29 @@ pub struct SimulationResult {
     /// The integrator and tolerance used, e.g. "DOPRI5 rtol=1e-8 atol=1e-10".
     pub integrator: String,
 }
+
+impl SimulationResult {
+    /// A result with no samples yet, for a controller state of `controller_state_len` and the
+    /// integrator description `integrator` (the outcome starts as completed).
+    #[must_use]
+    pub fn empty(controller_state_len: usize, integrator: String) -> Self {
+        Self {
+            t: Vec::new(),
+            q: Vec::new(),
+            qd: Vec::new(),
+            q_des: Vec::new(),
+            qd_des: Vec::new(),
+            u: Vec::new(),
+            controller_state: Vec::new(),
+            controller_state_len,
+            beta_hat: Vec::new(),
+            unmodeled_norm: Vec::new(),
+            side: Vec::new(),
+            step: Vec::new(),
+            steps: Vec::new(),
+            outcome: Outcome::Completed,
+            stats: Stats::default(),
+            integrator,
+        }
+    }
+}

@@ -237,24 +237,7 @@ pub fn simulate(
     }
     let ctrl_len = controller.state_len();
     let mut log = Log {
-        result: SimulationResult {
-            t: Vec::new(),
-            q: Vec::new(),
-            qd: Vec::new(),
-            q_des: Vec::new(),
-            qd_des: Vec::new(),
-            u: Vec::new(),
-            controller_state: Vec::new(),
-            controller_state_len: ctrl_len,
-            beta_hat: Vec::new(),
-            unmodeled_norm: Vec::new(),
-            side: Vec::new(),
-            step: Vec::new(),
-            steps: Vec::new(),
-            outcome: Outcome::Completed,
-            stats: Stats::default(),
-            integrator: config.integrator.describe(),
-        },
+        result: SimulationResult::empty(ctrl_len, config.integrator.describe()),
         ctrl_len,
     };
     let outcome = run_steps(plant, controller, gait, reset, config, &mut log);
