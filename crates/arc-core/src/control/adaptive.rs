@@ -13,8 +13,8 @@
 //! [`Controller::parameter_estimate`]: crate::control::Controller::parameter_estimate
 
 use crate::LinearInParameters;
-use crate::control::sliding::{LawDiagnostics, LawParts, SlidingLaw, delegate_controller};
-use crate::control::{ArcGains, Compensator, ControlError};
+use crate::control::sliding::{LawParts, SlidingLaw, delegate_controller};
+use crate::control::{ArcGains, ControlError};
 
 /// The AC baseline (Case 2).
 #[derive(Clone, Debug)]
@@ -47,24 +47,6 @@ impl<M: LinearInParameters + Send> AdaptiveControl<M> {
         Ok(Self {
             law: SlidingLaw::new(model, parts)?,
         })
-    }
-
-    /// The detailed evaluation of the last torque call (u_r is zero, `robust` is `None`).
-    #[must_use]
-    pub fn last_evaluation(&self) -> LawDiagnostics<'_> {
-        self.law.diagnostics()
-    }
-
-    /// The model.
-    #[must_use]
-    pub fn model(&self) -> &M {
-        self.law.model()
-    }
-
-    /// The compensator.
-    #[must_use]
-    pub fn compensator(&self) -> &Compensator {
-        self.law.compensator()
     }
 }
 

@@ -15,8 +15,8 @@
 //! β̂ continuous. [`Controller::parameter_estimate`] returns β̂_π.
 
 use crate::LinearInParameters;
-use crate::control::sliding::{LawDiagnostics, LawParts, SlidingLaw, delegate_controller};
-use crate::control::{ArcGains, Compensator, ControlError, RobustTerm, SmoothProjection};
+use crate::control::sliding::{LawParts, SlidingLaw, delegate_controller};
+use crate::control::{ArcGains, ControlError, RobustTerm, SmoothProjection};
 
 /// The ARC law (Case 4) over any model linear in its parameters.
 #[derive(Clone, Debug)]
@@ -44,27 +44,6 @@ impl<M: LinearInParameters + Send> AdaptiveRobustControl<M> {
         Ok(Self {
             law: SlidingLaw::new(model, parts)?,
         })
-    }
-
-    /// The detailed evaluation of the last [`Controller::torque`] call (ξ, u_r, h_s, region,
-    /// β̂_π, ‖Y‖_F, …), borrowed from preallocated buffers.
-    ///
-    /// [`Controller::torque`]: crate::control::Controller::torque
-    #[must_use]
-    pub fn last_evaluation(&self) -> LawDiagnostics<'_> {
-        self.law.diagnostics()
-    }
-
-    /// The model.
-    #[must_use]
-    pub fn model(&self) -> &M {
-        self.law.model()
-    }
-
-    /// The compensator.
-    #[must_use]
-    pub fn compensator(&self) -> &Compensator {
-        self.law.compensator()
     }
 
     /// The robust term of eq. (12).

@@ -12,8 +12,8 @@
 //! [`Controller::parameter_estimate`]: crate::control::Controller::parameter_estimate
 
 use crate::LinearInParameters;
-use crate::control::sliding::{LawDiagnostics, LawParts, SlidingLaw, delegate_controller};
-use crate::control::{ArcGains, Compensator, ControlError, RobustTerm};
+use crate::control::sliding::{LawParts, SlidingLaw, delegate_controller};
+use crate::control::{ArcGains, ControlError, RobustTerm};
 
 /// The RC baseline (Case 3).
 #[derive(Clone, Debug)]
@@ -43,24 +43,6 @@ impl<M: LinearInParameters + Send> RobustControl<M> {
         Ok(Self {
             law: SlidingLaw::new(model, parts)?,
         })
-    }
-
-    /// The detailed evaluation of the last torque call.
-    #[must_use]
-    pub fn last_evaluation(&self) -> LawDiagnostics<'_> {
-        self.law.diagnostics()
-    }
-
-    /// The model.
-    #[must_use]
-    pub fn model(&self) -> &M {
-        self.law.model()
-    }
-
-    /// The compensator.
-    #[must_use]
-    pub fn compensator(&self) -> &Compensator {
-        self.law.compensator()
     }
 
     /// The robust term of eq. (12).

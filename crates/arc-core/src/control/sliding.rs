@@ -387,9 +387,31 @@ impl<M: LinearInParameters + Send> Controller for SlidingLaw<M> {
     }
 }
 
-/// Implements [`Controller`] for a newtype `$ty<M>` around a `SlidingLaw<M>` in field `law`.
+/// Implements [`Controller`] for a newtype `$ty<M>` around a `SlidingLaw<M>` in field `law`,
+/// and the accessors every sliding law shares (diagnostics, model, compensator).
 macro_rules! delegate_controller {
     ($ty:ident) => {
+        impl<M: $crate::LinearInParameters + Send> $ty<M> {
+            /// The detailed evaluation of the last torque call (ξ, u_r, h_s, region, β̂, ‖Y‖_F,
+            /// …), borrowed from preallocated buffers.
+            #[must_use]
+            pub fn last_evaluation(&self) -> $crate::control::LawDiagnostics<'_> {
+                self.law.diagnostics()
+            }
+
+            /// The model.
+            #[must_use]
+            pub fn model(&self) -> &M {
+                self.law.model()
+            }
+
+            /// The compensator.
+            #[must_use]
+            pub fn compensator(&self) -> &$crate::control::Compensator {
+                self.law.compensator()
+            }
+        }
+
         impl<M: $crate::LinearInParameters + Send> $crate::control::Controller for $ty<M> {
             fn name(&self) -> &str {
                 self.law.name()
