@@ -9,14 +9,14 @@ use nalgebra::{DMatrix, DVector};
 use crate::spatial::{Inertia, PARAMS_PER_BODY};
 use crate::{DynamicsError, Model};
 
-/// One column entry of P: body `body`'s inertia moves by β[param] · `direction`.
+/// One column entry of P: body `body`'s inertia moves by β\[param\] · `direction`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct GroupTerm {
     /// The body.
     pub body: usize,
     /// The index in β.
     pub param: usize,
-    /// The inertia added per unit of β[param].
+    /// The inertia added per unit of β\[param\].
     pub direction: Inertia,
 }
 
@@ -109,7 +109,7 @@ impl ParameterGrouping {
         }
     }
 
-    /// Adds β[param] · `direction` to body `body`'s inertia.
+    /// Adds β\[param\] · `direction` to body `body`'s inertia.
     ///
     /// # Errors
     /// [`DynamicsError::DimensionMismatch`] for an out-of-range body or parameter.

@@ -3,7 +3,7 @@
 //! with n joints and p parameters that implements [`LinearInParameters`] (the only model access
 //! a controller has).
 //!
-//! The input matrix is taken as B_u = I throughout (MODEL.md §1.1 [D], §1.4): the control law's
+//! The input matrix is taken as B_u = I throughout (MODEL.md §1.1 \[D\], §1.4): the control law's
 //! output f0 + Y β̂ − K_ξ ξ + u_r is the joint torque u itself.
 //!
 //! | file | content | reference |

@@ -12,7 +12,7 @@ use crate::control::{ControlError, Controller, ReferenceSample};
 #[derive(Clone, Debug)]
 pub struct TorqueSaturation<C> {
     inner: C,
-    /// "<inner name>+sat".
+    /// `"<inner name>+sat"`.
     name: String,
     /// u_max (n), each > 0 (N·m; may be +∞ for an unlimited joint).
     u_max: Vec<f64>,

@@ -37,7 +37,7 @@ impl Inertia {
     }
 
     /// From mass m, centre of mass c and rotational inertia Ī_C about the centre of mass:
-    /// h = m c, Ī_O = Ī_C + m [c×][c×]ᵀ.
+    /// h = m c, Ī_O = Ī_C + m \[c×\]\[c×\]ᵀ.
     #[must_use]
     pub fn from_com(mass: f64, com: Vector3<f64>, inertia_about_com: Matrix3<f64>) -> Self {
         let c = skew(&com);
@@ -125,7 +125,7 @@ impl Inertia {
 
     /// The same inertia expressed in the coordinates of a parent frame A, given the transform
     /// X from A to this body's frame: I_A = Xᵀ I X (Featherstone eq. 2.66), computed on the
-    /// parameters: h_A = Eᵀh + m r, Ī_A = EᵀĪE − m[r×]² − [r×][h'×] − [h'×][r×], h' = Eᵀh.
+    /// parameters: h_A = Eᵀh + m r, Ī_A = EᵀĪE − m\[r×\]² − \[r×\]\[h'×\] − \[h'×\]\[r×\], h' = Eᵀh.
     #[must_use]
     pub fn expressed_in_parent(&self, x: &Transform) -> Inertia {
         let h_rot = x.rot.tr_mul(&self.first_moment);

@@ -112,7 +112,7 @@ pub struct InitialCondition {
     /// s0: the run starts at t0 = s0·T_s (the swing foot is on the ground at s = 0, so an
     /// offset there may put it below ground; MODEL.md §3.2). Default 0.15.
     pub start_phase: f64,
-    /// q(t0) − q_d(t0) (rad, 9). Default 0.2 on every joint (paper §V, sign [D]).
+    /// q(t0) − q_d(t0) (rad, 9). Default 0.2 on every joint (paper §V, sign \[D\]).
     pub position_error: [f64; NDOF],
     /// q̇(t0) − q̇_d(t0) (rad/s, 9). Default 0.3 on every joint.
     pub velocity_error: [f64; NDOF],
