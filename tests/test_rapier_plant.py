@@ -13,8 +13,13 @@ import pytest
 
 import arcbiped
 from arcbiped.experiments.fig3 import Fig3Config, run_fig3
+from arcbiped.experiments.plant_comparison import (
+    plant_section,
+    run_plant_comparison,
+    touchdown_rows,
+)
 
-DT = 5e-5  # the paper's gains need ≤ 5e-5 s on rapier (1e-4 fails by step 3)
+DT = 2e-5  # the paper's gains with the landing protocol need ≤ 2e-5 s on rapier (5e-5 falls)
 
 
 def test_arc_walks_on_rapier_close_to_biped_dyn() -> None:
@@ -29,17 +34,22 @@ def test_arc_walks_on_rapier_close_to_biped_dyn() -> None:
     assert on_rapier.metrics["steps_completed"] == 2
     # the held stance foot does not slip; every touchdown has a positive normal impulse
     assert max(on_rapier.plant["slip"]) < 1e-6
+    # rapier's contact brought the landing foot to rest; its post-impact rates and impulse
+    # are close to arcbiped's impact map at rapier's pre-impact state (measured at this step:
+    # rate gaps 0.067, 0.058 rad/s at scales 1.33, 1.49; vertical impulses 0.198, 0.153 N·s
+    # against 0.173, 0.142)
     for td in on_rapier.plant["touchdowns"]:
-        assert td["impulse_window"][2] > 0.0
-        assert td["map_impulse"][2] > 0.0
-    # same controller, same gait: end-of-step errors agree to 1e-2 rad at this step (measured
-    # 0.052/0.016 against 0.045/0.013 rad; at 1e-5 s they agree to 2e-4 rad), step durations to
-    # 1e-2 s (measured 0.3197/0.4285 against 0.3140/0.4304 s: rapier's soft, finite-duration
-    # contact and the touchdown detected at rapier's step)
+        assert td["contact_steps"] >= 1
+        gap = np.max(np.abs(np.subtract(td["qd_plus"], td["map_qd_plus"])))
+        assert gap < 0.1 * np.max(np.abs(td["map_qd_plus"])), gap
+        assert 0.8 < td["contact_impulse"][2] / td["map_impulse"][2] < 1.3
+    # same controller, same gait: end-of-step errors agree to 2e-3 rad (measured 0.045/0.0124
+    # against 0.045/0.0127 rad), step durations to 2e-3 s (measured 0.3142/0.4303 against
+    # 0.3140/0.4304 s: rapier's contact lasts a few tenths of a millisecond)
     e_rapier = [s["final_error_inf"] for s in on_rapier.metrics["steps"]]
     e_ideal = [s["final_error_inf"] for s in ideal.metrics["steps"]]
-    assert np.allclose(e_rapier, e_ideal, atol=1e-2), (e_rapier, e_ideal)
-    assert np.allclose(on_rapier.step_durations, ideal.step_durations, atol=1e-2)
+    assert np.allclose(e_rapier, e_ideal, atol=2e-3), (e_rapier, e_ideal)
+    assert np.allclose(on_rapier.step_durations, ideal.step_durations, atol=2e-3)
 
 
 def test_bad_plant_options() -> None:
@@ -56,3 +66,19 @@ def test_fig3_on_rapier(tmp_path: Path) -> None:
     assert doc["plant"]["dt"] == DT
     assert doc["convergence"]["same_outcome"]
     assert (tmp_path / "tracking.png").stat().st_size > 1000
+
+
+def test_plant_comparison_section_reports_every_touchdown(tmp_path: Path) -> None:
+    docs = run_plant_comparison(tmp_path, steps=1, rapier_dt=DT)
+    rows = touchdown_rows(docs["rapier"]["plant"])
+    assert [r.step for r in rows] == [1]
+    row = rows[0]
+    assert row.contact_time > 0.0
+    assert row.rate_gap < 0.1 * row.rate_scale
+    text = plant_section(docs)
+    assert "## The rapier plant against biped-dyn, 1 step" in text
+    assert f"| 1 | {row.slip:.1e} | {row.contact_time * 1e3:.2f} | {row.rate_gap:.3f}" in text
+    assert "ARC on rapier" in text
+    assert "ARC on biped-dyn" in text
+    assert (tmp_path / "rapier" / "metrics.json").exists()
+    assert (tmp_path / "biped-dyn" / "metrics.json").exists()

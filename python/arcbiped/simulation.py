@@ -362,7 +362,7 @@ def simulate(
         ``"rapier"`` (the independent rapier plant: free root, contact impacts, a held
         stance foot; the controller still uses arcbiped's own model).
     :param rapier_dt: rapier's step and the control period there (s); the paper's gains need
-        ≤ 5e-5 s.
+        ≤ 2e-5 s (at 5e-5 the robot falls after its first touchdown).
     :raises InvalidParameterError: invalid settings, unbuildable gains or gait.
     :raises ShapeError: a list or matrix of the wrong length.
     """

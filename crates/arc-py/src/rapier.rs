@@ -35,6 +35,19 @@ fn plant_dict<'py>(py: Python<'py>, w: &WalkResult, dt: f64) -> PyResult<Bound<'
         let td = PyDict::new(py);
         td.set_item("step", t.step)?;
         td.set_item("t", t.t)?;
+        td.set_item("contact_steps", t.contact_steps)?;
+        td.set_item(
+            "contact_normal_impulse",
+            t.contact_normal_impulse.as_slice().to_vec(),
+        )?;
+        td.set_item(
+            "landing_velocity_before",
+            t.landing_velocity[0].as_slice().to_vec(),
+        )?;
+        td.set_item(
+            "landing_velocity_after",
+            t.landing_velocity[1].as_slice().to_vec(),
+        )?;
         td.set_item("qd_plus", t.qd_plus.to_vec())?;
         td.set_item("qd_plus_window", t.qd_plus_window.to_vec())?;
         td.set_item("map_qd_plus", t.map.qd_plus.to_vec())?;
@@ -53,10 +66,11 @@ fn plant_dict<'py>(py: Python<'py>, w: &WalkResult, dt: f64) -> PyResult<Bound<'
 ///
 /// :param setup: a setup dict (as for ``simulate``).
 /// :param dt: rapier's time step and the control period (s); the paper's gains need
-///     ``dt`` ≤ 5e-5 (at 1e-4 the loop fails by step 3, on rapier and on the ideal plant).
+///     ``dt`` ≤ 2e-5 (at 5e-5 the robot falls after its first touchdown).
 /// :returns: the ``simulate`` dict plus ``plant`` (``name``, ``dt``, ``slip`` and ``sink`` per
-///     step in m, ``touchdowns``: rapier's post-impact rates and impulses next to
-///     arcbiped's impact map at rapier's pre-impact state).
+///     step in m, ``touchdowns``: rapier's post-impact rates and landing impulse (over the
+///     ``contact_steps`` its contact took to bring the foot to rest) next to arcbiped's impact
+///     map at rapier's pre-impact state).
 /// :raises InvalidParameterError: an invalid setup or a non-positive ``dt``.
 #[pyfunction]
 #[pyo3(signature = (setup, dt = 1e-5))]

@@ -1,6 +1,9 @@
 //! Tier B: ARC (the paper's setup) walking on the rapier contact plant, against biped-dyn.
 //!
-//! `cargo run --release -p rapier-plant --example walk_on_rapier -- [steps] [dt]`
+//! `cargo run --release -p rapier-plant --example walk_on_rapier -- [steps] [dt] [contact_hz]`
+//!
+//! `contact_hz`: the contact constraint's natural frequency (Hz, damping ratio 1); default that
+//! of `ContactOptions::default()`.
 
 #![allow(clippy::print_stdout)] // a report printer
 
@@ -12,12 +15,18 @@ fn main() {
     let args: Vec<String> = std::env::args().collect();
     let steps: usize = args.get(1).and_then(|s| s.parse().ok()).unwrap_or(10);
     let dt: f64 = args.get(2).and_then(|s| s.parse().ok()).unwrap_or(1e-4);
+    let softness = args
+        .get(3)
+        .and_then(|s| s.parse::<f64>().ok())
+        .map(|hz| (hz, 1.0))
+        .or(ContactOptions::default().contact_softness);
     let mut setup = Setup::paper(ControllerCase::Arc);
     setup.simulation.steps = steps;
     let beta = setup.plant.masses;
     let options = WalkOptions {
         contact: ContactOptions {
             dt,
+            contact_softness: softness,
             ..ContactOptions::default()
         },
         ..WalkOptions::default()
@@ -39,14 +48,15 @@ fn main() {
         walk.scuff_impulse_max
     );
     println!(
-        "step | slip (mm) | sink (mm) | |dqd+| step (rad/s) | window | scale | J_rapier (N s) | J_window | J_map | old foot J_z | old foot vz"
+        "step | slip (mm) | sink (mm) | contact steps | |dqd+| (rad/s) | window | scale | J_rapier (N s) | J_window | J_map | old foot J_z | old foot vz"
     );
     for (i, td) in walk.touchdowns.iter().enumerate() {
         println!(
-            "{:>3} | {:.4} | {:.4} | {:.4} | {:.4} | {:.3} | [{:.4} {:.4} {:.4}] | [{:.4} {:.4} {:.4}] | [{:.4} {:.4} {:.4}] | {:.4} | {:.4}",
+            "{:>3} | {:.4} | {:.4} | {} | {:.4} | {:.4} | {:.3} | [{:.4} {:.4} {:.4}] | [{:.4} {:.4} {:.4}] | [{:.4} {:.4} {:.4}] | {:.4} | {:.4}",
             td.step,
             walk.slip.get(i).copied().unwrap_or(f64::NAN) * 1e3,
             walk.sink.get(i).copied().unwrap_or(f64::NAN) * 1e3,
+            td.contact_steps,
             td.rate_gap(),
             td.rate_gap_window(),
             td.rate_scale(),

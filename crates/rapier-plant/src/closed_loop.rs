@@ -12,14 +12,21 @@
 //!    in the paper's impact model — and the ankle torques have nothing to push against in that
 //!    step, so they are not applied;
 //! 3. step rapier; if the swing foot's contact carried a positive normal impulse in that step,
-//!    this is the impact: the new stance tip is held by a spherical impulse joint, the labels
+//!    the impact has begun (if it did not, the old foot is held again at its old anchor: a
+//!    missed anticipation, counted). rapier's contact (restitution 0, friction) then does the
+//!    impact: the steps go on, the controller's output and state held, until the foot's
+//!    contact point is at rest (`landing_speed`, at most `landing_time_max`). A few tenths of a
+//!    millisecond, during which a controller running on would react to the velocity jump with
+//!    its full sliding gain and press the foot into the ground (tried: rate gaps of 0.35–1.5
+//!    rad/s and twice the map's impulse, against 0.03–0.12 rad/s with the output held).
+//! 4. the impact complete, the new stance tip is held by a spherical impulse joint, the labels
 //!    switch, `Gait::on_impact` re-plans with the controller's β̂, `set_mode` and
-//!    `reset_at_step_start` are called with the mapped post-impact state. If it did not, the
-//!    old foot is held again at its old anchor (a missed anticipation, counted).
+//!    `reset_at_step_start` are called with the mapped post-impact state.
 //!
 //! The impact comparison evaluates arcbiped's `impact_map` (true masses) at rapier's state at
-//! the start of the impact step and compares with rapier's mapped state at its end (and
-//! `impulse_window` steps later), and the contact impulse in that step with the map's impulse.
+//! the start of the first contact step and compares with rapier's mapped state when the contact
+//! has completed the impact (and `impulse_window` steps later), and the landing impulse (from the
+//! momentum balance over the contact steps) with the map's impulse.
 
 use arc_core::control::uncertainty::{
     BaselineUnmodeled, SmoothFriction, SquareWave, SumOfTerms, UnmodeledTerm,
@@ -45,9 +52,15 @@ pub struct WalkOptions {
     pub unmodeled: bool,
     /// Record a row every this many rapier steps (plus pre/post-impact rows). Default 10.
     pub record_every: usize,
-    /// Steps after the impact step over which impulses and the settled post-impact rates are
-    /// taken (the soft, finite-duration impact). Default 10 (1 ms at dt = 0.1 ms).
+    /// Steps after the touchdown over which the hold's impulses and the settled post-impact
+    /// rates are also taken. Default 10 (0.1 ms at dt = 1e-5 s).
     pub impulse_window: usize,
+    /// The contact has completed the impact when the speed of the landing foot's contact point
+    /// is at most this (m/s); only then is the tip held and the controller reset. Default 1e-2
+    /// (landing speeds are 0.3–0.5 m/s).
+    pub landing_speed: f64,
+    /// At most this long in contact (s) before the tip is held anyway. Default 1e-3.
+    pub landing_time_max: f64,
 }
 
 impl Default for WalkOptions {
@@ -57,6 +70,8 @@ impl Default for WalkOptions {
             unmodeled: true,
             record_every: 10,
             impulse_window: 10,
+            landing_speed: 1e-2,
+            landing_time_max: 1e-3,
         }
     }
 }
@@ -68,35 +83,63 @@ pub struct TouchdownRecord {
     pub step: usize,
     /// The stance side before the impact.
     pub side: Side,
-    /// Time at the end of the impact step (s).
+    /// Time at which the contact had completed the impact and the tip was held (s).
     pub t: f64,
-    /// rapier's mapped state at the start of the impact step (old labels).
+    /// rapier's mapped state at the start of the first contact step (old labels).
     pub q_minus: [f64; NDOF],
     /// Pre-impact rates.
     pub qd_minus: [f64; NDOF],
-    /// rapier's mapped rates at the end of the impact step (new labels).
+    /// rapier's mapped rates when the contact had completed the impact (new labels).
     pub qd_plus: [f64; NDOF],
-    /// rapier's mapped rates `impulse_window` steps after the impact step (new labels).
+    /// rapier's mapped rates `impulse_window` steps after that (new labels, tip held).
     pub qd_plus_window: [f64; NDOF],
     /// arcbiped's rigid plastic impact map at (q⁻, q̇⁻), true masses.
     pub map: ImpactOutcome,
-    /// Contact impulse of the ground on the landing foot in the impact step (N·s, world).
+    /// Rapier steps the contact took to bring the landing tip to rest (the impact's duration
+    /// is `contact_steps · dt`).
+    pub contact_steps: usize,
+    /// Impulse of the ground on the landing foot over the contact steps (N·s, world), from the
+    /// momentum balance Δp = J_landing + J_old + m g·duration (rapier reports only the normal
+    /// part of a contact impulse).
     pub contact_impulse: Vector3<f64>,
-    /// Contact impulse on the old stance foot in the impact step (N·s; 0 if it lifts off).
+    /// The normal part as rapier's contact solver reports it (N·s, world).
+    pub contact_normal_impulse: Vector3<f64>,
+    /// Normal contact impulse on the old stance foot over the contact steps (N·s; 0 if it
+    /// lifts off).
     pub old_foot_impulse: Vector3<f64>,
-    /// Landing-foot impulse over the impact step and the window (contact, then the hold joint).
+    /// Landing-foot impulse over the contact steps and the window (contact, then the hold).
     pub impulse_window: Vector3<f64>,
-    /// The weight impulse m g (1 + window)·dt included in `impulse_window` in quasi-static
-    /// support (N·s, vertical), for reference.
+    /// The weight impulse m g (contact steps + window)·dt included in `impulse_window` in
+    /// quasi-static support (N·s, vertical), for reference.
     pub weight_impulse_window: f64,
-    /// Vertical velocity of the old stance foot after the impact step (m/s).
+    /// Vertical velocity of the old stance foot after the contact steps (m/s).
     pub old_foot_vertical_velocity: f64,
-    /// Landing-foot velocity at the start / end of the impact step (m/s, world).
+    /// Landing-foot velocity before the first contact step / after the last (m/s, world).
     pub landing_velocity: [Vector3<f64>; 2],
 }
 
+/// A touchdown in progress: the contact is bringing the landing tip to rest. Holds the
+/// pre-impact sample (state, reference, torque and controller state at the start of the first
+/// contact step) and what the contact steps have accumulated.
+struct Landing {
+    q: [f64; NDOF],
+    qd: [f64; NDOF],
+    q_d: [f64; NDOF],
+    qd_d: [f64; NDOF],
+    u: [f64; NDOF],
+    xc: Vec<f64>,
+    beta: [f64; NPARAMS],
+    f_norm: f64,
+    map: ImpactOutcome,
+    momentum_before: Vector3<f64>,
+    normal_impulse: Vector3<f64>,
+    old_foot_impulse: Vector3<f64>,
+    steps: usize,
+    velocity_before: Vector3<f64>,
+}
+
 impl TouchdownRecord {
-    /// max_i |q̇⁺_rapier,i − q̇⁺_map,i| at the end of the impact step (rad/s).
+    /// max_i |q̇⁺_rapier,i − q̇⁺_map,i| when the contact had completed the impact (rad/s).
     #[must_use]
     pub fn rate_gap(&self) -> f64 {
         max_abs_diff(&self.qd_plus, &self.map.qd_plus)
@@ -108,8 +151,7 @@ impl TouchdownRecord {
         max_abs_diff(&self.qd_plus_window, &self.map.qd_plus)
     }
 
-    /// max_i |q̇⁺_map,i − q̇⁻ relabeled-free...|: the size of the jump itself,
-    /// max_i |q̇⁺_map,i| scale for relative statements (rad/s).
+    /// max_i |q̇⁺_map,i|, the scale for relative statements (rad/s).
     #[must_use]
     pub fn rate_scale(&self) -> f64 {
         self.map.qd_plus.iter().fold(0.0, |m, v| m.max(v.abs()))
@@ -319,6 +361,7 @@ pub fn walk_on_rapier(setup: &Setup, options: &WalkOptions) -> Result<WalkResult
         let (mut slip, mut sink) = (0.0_f64, 0.0_f64);
         // pending window after an impact: (record index, steps left)
         let mut window: Option<(usize, usize)> = None;
+        let mut landing: Option<Landing> = None;
         let mut post_row = false;
         loop {
             // after the last impact: the post-impact row and the impulse window, then stop
@@ -338,7 +381,14 @@ pub fn walk_on_rapier(setup: &Setup, options: &WalkOptions) -> Result<WalkResult
                 qd: &qd_d,
                 qdd: &qdd_d,
             };
-            if let Err(e) = controller.torque(t, &q, &qd, &reference, &xc, &mut u, &mut xdot) {
+            if let Some(l) = &landing {
+                // an impact in progress: the controller's output and state are held until the
+                // contact has brought the foot to rest, so that the controller meets the
+                // impact as one instant, as in the paper's model
+                u = l.u;
+                xdot.fill(0.0);
+            } else if let Err(e) = controller.torque(t, &q, &qd, &reference, &xc, &mut u, &mut xdot)
+            {
                 break 'run fail(FailureKind::ModelFailure, t, k, q, qd, e.to_string());
             }
             if !controller.parameter_estimate(&xc, &mut beta) {
@@ -394,6 +444,7 @@ pub fn walk_on_rapier(setup: &Setup, options: &WalkOptions) -> Result<WalkResult
             let armed = t >= gait.guard_arm_time();
             let anticipate = armed && 2.0 * z_sw - z_prev < 0.0;
             let landing_v0 = plant.foot_velocity(swing);
+            let momentum_v0 = plant.linear_momentum();
             let old_anchor = plant.held();
             if anticipate {
                 plant.release();
@@ -426,43 +477,80 @@ pub fn walk_on_rapier(setup: &Setup, options: &WalkOptions) -> Result<WalkResult
                 }
             }
             z_prev = z_sw;
-            if !anticipate {
-                continue;
-            }
-            if impulse_sw.z <= 0.0 {
-                out.missed_anticipations += 1;
-                if let Some((held, _)) = old_anchor {
-                    // re-hold the old foot (it stayed on the ground while released)
-                    if let Err(e) = plant.hold(held) {
+            if let Some(l) = landing.as_mut() {
+                l.normal_impulse += impulse_sw;
+                l.old_foot_impulse += plant.contact_impulse(side);
+                l.steps += 1;
+            } else {
+                if !anticipate {
+                    continue;
+                }
+                if impulse_sw.z <= 0.0 {
+                    out.missed_anticipations += 1;
+                    if let Some((held, _)) = old_anchor {
+                        // re-hold the old foot (it stayed on the ground while released)
+                        if let Err(e) = plant.hold(held) {
+                            break 'run fail(FailureKind::ModelFailure, t, k, q, qd, e.to_string());
+                        }
+                    }
+                    continue;
+                }
+                // first contact step of a touchdown on rapier
+                let duration = t - step_start;
+                let planned = if k == 1 {
+                    gait.planned_step_start() + period - step_start
+                } else {
+                    period
+                };
+                if duration < config.limits.min_step_fraction * planned {
+                    break 'run fail(
+                        FailureKind::StepTooShort,
+                        t,
+                        k,
+                        q,
+                        qd,
+                        format!("step lasted {duration:.4} s of {planned:.4} s"),
+                    );
+                }
+                let map = match impact_map(&setup.plant, side, &q, &qd) {
+                    Ok(m) => m,
+                    Err(e) => {
                         break 'run fail(FailureKind::ModelFailure, t, k, q, qd, e.to_string());
                     }
-                }
-                continue;
-            }
-            // touchdown on rapier
-            let duration = t - step_start;
-            let planned = if k == 1 {
-                gait.planned_step_start() + period - step_start
-            } else {
-                period
-            };
-            if duration < config.limits.min_step_fraction * planned {
-                break 'run fail(
-                    FailureKind::StepTooShort,
-                    t,
-                    k,
+                };
+                landing = Some(Landing {
                     q,
                     qd,
-                    format!("step lasted {duration:.4} s of {planned:.4} s"),
-                );
+                    q_d,
+                    qd_d,
+                    u,
+                    xc: xc.clone(),
+                    beta,
+                    f_norm,
+                    map,
+                    momentum_before: momentum_v0,
+                    normal_impulse: impulse_sw,
+                    old_foot_impulse: plant.contact_impulse(side),
+                    steps: 1,
+                    velocity_before: landing_v0,
+                });
             }
-            let map = match impact_map(&setup.plant, side, &q, &qd) {
-                Ok(m) => m,
-                Err(e) => break 'run fail(FailureKind::ModelFailure, t, k, q, qd, e.to_string()),
-            };
-            let old_foot_impulse = plant.contact_impulse(side);
-            let old_foot_vz = plant.foot_velocity(side).z;
+            // the contact has completed the impact once the foot's contact point is (nearly)
+            // at rest
             let landing_v1 = plant.foot_velocity(swing);
+            let contact_speed = plant.foot_contact_velocity(swing).norm();
+            let Some(l) = landing.take_if(|l| {
+                contact_speed <= options.landing_speed
+                    || l.steps as f64 * dt >= options.landing_time_max
+            }) else {
+                continue;
+            };
+            let old_foot_vz = plant.foot_velocity(side).z;
+            let contact_duration = l.steps as f64 * dt;
+            let mass = setup.plant.total_mass();
+            // Δp = J_landing + J_old + (0, 0, −m g)·duration
+            let contact_impulse = plant.linear_momentum() - l.momentum_before - l.old_foot_impulse
+                + Vector3::new(0.0, 0.0, mass * setup.plant.gravity * contact_duration);
             if let Err(e) = plant.hold(swing) {
                 break 'run fail(FailureKind::ModelFailure, t, k, q, qd, e.to_string());
             }
@@ -481,39 +569,41 @@ pub fn walk_on_rapier(setup: &Setup, options: &WalkOptions) -> Result<WalkResult
                 Ok(r) => r.mass_floored.iter().any(|x| *x),
                 Err(e) => break 'run fail(FailureKind::ModelFailure, t, k, q, qd, e.to_string()),
             };
-            // the pre-impact row (state at the start of the impact step, torque held over it)
+            // the pre-impact row (state, torque and controller at the start of the first
+            // contact step), at the time the impact is complete
             log.push(&Row {
                 t,
-                q: &q,
-                qd: &qd,
-                q_d: &q_d,
-                qd_d: &qd_d,
-                u: &u,
-                xc: &xc,
-                beta,
-                f_norm,
+                q: &l.q,
+                qd: &l.qd,
+                q_d: &l.q_d,
+                qd_d: &l.qd_d,
+                u: &l.u,
+                xc: &l.xc,
+                beta: l.beta,
+                f_norm: l.f_norm,
                 side,
                 step: k,
             });
-            let mass = setup.plant.total_mass();
             out.touchdowns.push(TouchdownRecord {
                 step: k,
                 side,
                 t,
-                q_minus: q,
-                qd_minus: qd,
+                q_minus: l.q,
+                qd_minus: l.qd,
                 qd_plus,
                 qd_plus_window: qd_plus,
-                map,
-                contact_impulse: impulse_sw,
-                old_foot_impulse,
-                impulse_window: impulse_sw,
+                map: l.map,
+                contact_steps: l.steps,
+                contact_impulse,
+                contact_normal_impulse: l.normal_impulse,
+                old_foot_impulse: l.old_foot_impulse,
+                impulse_window: contact_impulse,
                 weight_impulse_window: mass
                     * setup.plant.gravity
                     * dt
-                    * (1 + options.impulse_window) as f64,
+                    * (l.steps + options.impulse_window) as f64,
                 old_foot_vertical_velocity: old_foot_vz,
-                landing_velocity: [landing_v0, landing_v1],
+                landing_velocity: [l.velocity_before, landing_v1],
             });
             window = Some((out.touchdowns.len() - 1, options.impulse_window));
             log.r.steps.push(StepRecord {
@@ -523,15 +613,15 @@ pub fn walk_on_rapier(setup: &Setup, options: &WalkOptions) -> Result<WalkResult
                 planned_start,
                 end: t,
                 planned_end: gait.planned_step_start(),
-                q_minus: q,
-                qd_minus: qd,
+                q_minus: l.q,
+                qd_minus: l.qd,
                 q_plus,
                 qd_plus,
-                impulse: impulse_sw.into(),
-                friction_ratio: impulse_sw.xy().norm() / impulse_sw.z,
+                impulse: contact_impulse.into(),
+                friction_ratio: contact_impulse.xy().norm() / contact_impulse.z,
                 old_foot_vertical_velocity: old_foot_vz,
-                touchdown_velocity: landing_v0.into(),
-                kinetic_energy: [map.kinetic_energy_before, f64::NAN],
+                touchdown_velocity: l.velocity_before.into(),
+                kinetic_energy: [l.map.kinetic_energy_before, f64::NAN],
                 beta_hat,
                 planning_mass_floored: replan,
             });

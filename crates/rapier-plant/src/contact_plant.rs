@@ -610,6 +610,19 @@ impl ContactPlant {
     /// World velocity of a leg's shank tip (m/s), from the link's spatial velocity.
     #[must_use]
     pub fn foot_velocity(&self, side: Side) -> Vector3<f64> {
+        self.shank_point_velocity(side, &self.foot_position(side))
+    }
+
+    /// World velocity of the lowest point of a foot sphere (m/s): the material point that
+    /// touches a flat ground. It differs from the tip's by ω × (−r ẑ) when the sphere rolls.
+    #[must_use]
+    pub fn foot_contact_velocity(&self, side: Side) -> Vector3<f64> {
+        let bottom = self.foot_position(side) - Vector3::new(0.0, 0.0, self.options.foot_radius);
+        self.shank_point_velocity(side, &bottom)
+    }
+
+    /// Velocity of a point fixed to a shank, given at its current world position (m/s).
+    fn shank_point_velocity(&self, side: Side, point: &Vector3<f64>) -> Vector3<f64> {
         let link = self.legs[leg_index(side)].shank_link;
         let mb = self.multibody();
         let l = mb.link(link).expect("every body has a link");
@@ -621,10 +634,38 @@ impl ContactPlant {
         }
         // rapier's body velocity: linear velocity of the centre of mass, angular velocity
         let rb = &self.world.bodies[self.legs[leg_index(side)].shank];
-        let com = l.local_to_world() * rb.mass_properties().local_mprops.local_com;
-        let tip = l.local_to_world() * Vector::new(0.0, 0.0, -self.params.lower_limb_length);
+        let com = na_vec(l.local_to_world() * rb.mass_properties().local_mprops.local_com);
         let omega = Vector3::new(spatial[3], spatial[4], spatial[5]);
-        Vector3::new(spatial[0], spatial[1], spatial[2]) + omega.cross(&na_vec(tip - com))
+        Vector3::new(spatial[0], spatial[1], spatial[2]) + omega.cross(&(point - com))
+    }
+
+    /// Total linear momentum of the robot, Σ_i m_i v_com,i (kg·m/s, world), from each link's
+    /// Jacobian (rapier's body velocity is that of the centre of mass). Over an interval its
+    /// change is the sum of the external impulses: the ground's on the feet and gravity's.
+    #[must_use]
+    pub fn linear_momentum(&self) -> Vector3<f64> {
+        let mb = self.multibody();
+        let v = mb.generalized_velocity();
+        let links =
+            std::iter::once((self.trunk, self.trunk_link)).chain(self.legs.iter().flat_map(|l| {
+                [
+                    (l.roll, l.roll_link),
+                    (l.thigh, l.thigh_link),
+                    (l.shank, l.shank_link),
+                ]
+            }));
+        let mut p = Vector3::zeros();
+        for (body, link) in links {
+            let m = self.world.bodies[body].mass();
+            if m == 0.0 {
+                continue;
+            }
+            let jac = mb.body_jacobian(link);
+            for r in 0..3 {
+                p[r] += m * (0..v.len()).map(|c| jac[(r, c)] * v[c]).sum::<f64>();
+            }
+        }
+        p
     }
 
     /// World position of the trunk's centre of mass (m).

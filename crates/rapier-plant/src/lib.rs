@@ -38,8 +38,12 @@
 //!   `contacts_enabled(false)`); there are no colliders unless asked. Negative control with
 //!   capsule/box colliders (density 0) and rapier's contact defaults: 0.44 rad vs 1.05e-4 rad.
 //! - **`num_solver_iterations` is a substep count**: each step is split into that many
-//!   symplectic-Euler substeps of dt/n (default 4). The plant uses 1, so `dt` is the
-//!   integration step and the convergence study measures what it says.
+//!   symplectic-Euler substeps of dt/n (default 4), and rapier 0.36 re-evaluates the
+//!   multibody's mass matrix and accelerations at every substep
+//!   (`staged_island_solver/helpers.rs`) with the user torques held over the whole step.
+//!   `PlantOptions::exact()` uses 1, so `dt` is the integration step; the Tier A comparisons at
+//!   a 1 ms step use 64 (`PlantOptions::substeps`): the plant still takes its torques and
+//!   gives its state every 1 ms, and integrates with a 15.6 µs substep.
 //! - **Sleeping, CCD, velocity clamp**: `can_sleep(false)` on every body, `max_ccd_substeps = 0`
 //!   (its motion clamping must never act), `normalized_max_linear_velocity = f64::MAX`
 //!   (default 400 m/s), body linear/angular damping 0.
@@ -53,18 +57,20 @@
 //! - **The augmented mass has dt terms** (damping·dt, gyroscopic and Coriolis dt terms):
 //!   `mass_matrix()` goes through `dof_inverse_inertia`, which assembles at dt = 0.
 //! - **rapier is first order**: symplectic Euler with a semi-implicit Coriolis term (and an
-//!   energy guard that falls back to the plain mass matrix). Gaps shrink linearly with dt; on
-//!   the open-loop replay of the computed-torque walk (exponentially unstable near touchdown)
-//!   the error constant is large (3.2e-2 rad at 1 ms over the 0.4 s step) and equal to plain
-//!   symplectic Euler on biped-dyn's own dynamics (3.15e-2), while rapier and that scheme agree
-//!   to 3.7e-3: the gap is the integrator's, not a model mismatch.
-//! - **Torque sampling**: rapier holds τ over each step. For a pure history the reference
-//!   can hold it the same way ([`Hold::ZeroOrder`]); for feedback laws (gravity compensation)
-//!   the continuous reference is the fair one ([`Hold::Continuous`]), because rapier also
-//!   evaluates gravity at the start of the step.
-//! - **Debug-mode speed**: unoptimised rapier takes ~10 ms per step here and arc-core ~1 ms per
-//!   forward dynamics, so the debug tests use 0.1 s horizons and the full-step study is
-//!   `#[ignore]`d (release: 2 s). No profile was changed.
+//!   energy guard that falls back to the plain mass matrix). Gaps shrink linearly with the
+//!   substep; on the open-loop replay of the computed-torque walk (exponentially unstable near
+//!   touchdown) the error constant is large: 3.2e-2 rad at a 1 ms step with one substep over
+//!   the 0.4 s step, equal to plain symplectic Euler on biped-dyn's own dynamics (3.15e-2), so
+//!   the gap is the integrator's, not a model mismatch; 4.6e-4 rad with 64 substeps.
+//! - **Torque sampling**: rapier holds τ over each step, and the reference holds it the same
+//!   way ([`Hold::ZeroOrder`]): both plants receive the same piecewise-constant torques. The
+//!   one exception is a feedback law cancelling gravity at one substep: rapier then evaluates
+//!   gravity where the law is evaluated, so the continuous reference ([`Hold::Continuous`]) is
+//!   the fair one.
+//! - **Debug-mode speed**: unoptimised rapier takes ~6 ms per multibody substep, so the
+//!   workspace's test profile compiles rapier3d-f64 and parry3d-f64 (only those) at
+//!   opt-level 3; the full-step study over every step size and substep count stays `#[ignore]`d
+//!   (release: 15 s), its 1 ms headline is a regular test.
 
 mod closed_loop;
 mod compare;

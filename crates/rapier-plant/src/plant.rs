@@ -33,8 +33,9 @@ pub struct PlantOptions {
     /// Per-DoF armature (reflected rotor inertia, kg·m²) added to M's diagonal. Default 0.
     pub armature: f64,
     /// `IntegrationParameters::num_solver_iterations`. rapier splits every step into this many
-    /// symplectic-Euler substeps of dt / n (forces held over the step). Exact: 1, so `dt` is the
-    /// integration step; rapier's default is 4.
+    /// symplectic-Euler substeps of dt / n, re-evaluating the multibody dynamics at each, with
+    /// the torques held over the step. Exact: 1, so `dt` is the integration step; rapier's
+    /// default is 4; the Tier A comparisons at a 1 ms step use 64.
     pub substeps: usize,
     /// Attach collision shapes to the limbs and trunk (capsules and a box, density 0 so that
     /// the inertias stay exactly those of the model). Not needed for Tier A.

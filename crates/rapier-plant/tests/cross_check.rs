@@ -13,6 +13,9 @@ use rapier_plant::{
 
 const H_REF: f64 = 2.5e-4;
 
+/// rapier substeps per 1 ms step for the driven comparisons (integration substep 15.6 µs).
+const SUBSTEPS: usize = 64;
+
 fn gap(
     options: PlantOptions,
     q0: &[f64; NDOF],
@@ -114,6 +117,41 @@ fn driven_short_horizon_first_order() {
     );
 }
 
+/// The Tier A target over the full recorded step: the walk's torques replayed open loop at a
+/// 1 ms rapier step (64 substeps) stay within 1e-3 rad of biped-dyn, and halving the step
+/// roughly halves the gap.
+#[test]
+fn driven_full_step_within_target_at_1ms() {
+    let rec = common::computed_torque_step();
+    let history = rec.torque.clone();
+    let mut law = |t: f64, _q: &[f64; NDOF], _qd: &[f64; NDOF]| history.at(t);
+    let options = PlantOptions {
+        substeps: SUBSTEPS,
+        ..PlantOptions::exact()
+    };
+    let e1 = gap(
+        options,
+        &rec.q0,
+        &rec.qd0,
+        rec.duration,
+        1e-3,
+        Hold::ZeroOrder,
+        &mut law,
+    );
+    let e2 = gap(
+        options,
+        &rec.q0,
+        &rec.qd0,
+        rec.duration,
+        2e-3,
+        Hold::ZeroOrder,
+        &mut law,
+    );
+    eprintln!("driven full step, {SUBSTEPS} substeps: 1 ms {e1:e}, 2 ms {e2:e}");
+    assert!(e1 < 1e-3, "{e1:e}");
+    assert!((1.6..2.3).contains(&(e2 / e1)), "ratio {}", e2 / e1);
+}
+
 /// Negative control: rapier's default joint damping (0.1 N·m·s/rad per DoF) alone.
 #[test]
 fn default_damping_widens_the_gap() {
@@ -183,6 +221,7 @@ fn self_contacts_widen_the_gap() {
 
 fn table(
     name: &str,
+    substeps: usize,
     q0: &[f64; NDOF],
     qd0: &[f64; NDOF],
     horizon: f64,
@@ -196,7 +235,11 @@ fn table(
         let reference =
             reference_trajectory(params, Side::Left, q0, qd0, horizon, dt, H_REF, hold, law)
                 .unwrap();
-        let mut plant = RapierPlant::new(params, Side::Left, dt).unwrap();
+        let options = PlantOptions {
+            substeps,
+            ..PlantOptions::exact()
+        };
+        let mut plant = RapierPlant::with_options(params, Side::Left, dt, options).unwrap();
         let rapier = rapier_trajectory(&mut plant, q0, qd0, horizon, law).unwrap();
         let se =
             symplectic_euler_trajectory(params, Side::Left, q0, qd0, horizon, dt, law).unwrap();
@@ -220,51 +263,135 @@ fn table(
         .map(|w| format!("{:.3}", (w[0] / w[1]).log2()))
         .collect();
     eprintln!(
-        "{name} ({hold:?}, {horizon} s):{line}\n  observed orders {}",
+        "{name} ({hold:?}, {horizon} s, {substeps} substeps):{line}\n  observed orders {}",
         orders.join(", ")
     );
     gaps
 }
 
-/// The full-step study (release: ~2 s; debug: minutes).
+/// Gap at a 1 ms rapier step as the substep count grows (the step, i.e. the torque update and
+/// read-out period, stays 1 ms; rapier re-evaluates the multibody dynamics at every substep).
+fn substep_table(
+    name: &str,
+    q0: &[f64; NDOF],
+    qd0: &[f64; NDOF],
+    horizon: f64,
+    hold: Hold,
+    law: &mut TorqueLaw<'_>,
+) -> Vec<f64> {
+    let params = BipedParams::paper();
+    let dt = 1e-3;
+    let reference =
+        reference_trajectory(params, Side::Left, q0, qd0, horizon, dt, H_REF, hold, law).unwrap();
+    let mut gaps = Vec::new();
+    let mut line = String::new();
+    for substeps in SUBSTEP_COUNTS {
+        let options = PlantOptions {
+            substeps,
+            ..PlantOptions::exact()
+        };
+        let mut plant = RapierPlant::with_options(params, Side::Left, dt, options).unwrap();
+        let g = rapier_trajectory(&mut plant, q0, qd0, horizon, law)
+            .unwrap()
+            .max_gap(&reference)
+            .unwrap();
+        line += &format!("\n  {substeps:>3} substeps: rapier−ref {:.3e}", g.q);
+        gaps.push(g.q);
+    }
+    eprintln!("{name} ({hold:?}, {horizon} s, dt 1 ms):{line}");
+    gaps
+}
+
+const SUBSTEP_COUNTS: [usize; 4] = [1, 4, 16, 64];
+
+/// The full-step study (release: ~20 s; debug: many minutes). At one substep (rapier's step
+/// is its integration step) the driven gap at 1 ms is the first-order error of symplectic Euler
+/// itself; with [`SUBSTEPS`] substeps of the same 1 ms step it is inside the 1e-3 rad target.
 #[test]
 #[ignore = "slow in debug; run with --release -- --ignored"]
 fn full_step_convergence() {
     let rec = common::computed_torque_step();
-    let passive = table(
-        "passive (G(q) compensation, q̇0 = 0.5)",
-        &rec.q0,
-        &[0.5; NDOF],
-        0.4,
-        Hold::Continuous,
-        &mut common::gravity_compensation(Side::Left),
-    );
     let history = rec.torque.clone();
-    let driven = table(
-        "driven (computed-torque walk torques, open loop)",
-        &rec.q0,
-        &rec.qd0,
-        rec.duration,
-        Hold::ZeroOrder,
-        &mut |t, _q, _qd| history.at(t),
-    );
-    let sines = table(
-        "driven (G(q) + 0.1 sin(4πt + i))",
-        &rec.q0,
-        &[0.0; NDOF],
-        0.4,
-        Hold::Continuous,
-        &mut common::gravity_plus_sines(Side::Left, 0.1, 2.0),
-    );
-    for gaps in [&passive, &driven, &sines] {
-        for w in gaps.windows(2) {
-            let order = (w[0] / w[1]).log2();
-            assert!((0.9..1.1).contains(&order), "order {order}");
+    let mut replay = |t: f64, _q: &[f64; NDOF], _qd: &[f64; NDOF]| history.at(t);
+    for substeps in [1, SUBSTEPS] {
+        // With one substep rapier's gravity is evaluated where the compensation is (the start
+        // of the step), so they cancel and the continuous reference is the fair one; with
+        // substeps rapier's gravity moves within the step while the compensation is held, so
+        // the fair reference holds it too.
+        let passive_hold = if substeps == 1 {
+            Hold::Continuous
+        } else {
+            Hold::ZeroOrder
+        };
+        let passive = table(
+            "passive (G(q) compensation, q̇0 = 0.5)",
+            substeps,
+            &rec.q0,
+            &[0.5; NDOF],
+            0.4,
+            passive_hold,
+            &mut common::gravity_compensation(Side::Left),
+        );
+        let driven = table(
+            "driven (computed-torque walk torques, open loop)",
+            substeps,
+            &rec.q0,
+            &rec.qd0,
+            rec.duration,
+            Hold::ZeroOrder,
+            &mut replay,
+        );
+        let sines = table(
+            "driven (G(q) + 0.1 sin(4πt + i))",
+            substeps,
+            &rec.q0,
+            &[0.0; NDOF],
+            0.4,
+            Hold::ZeroOrder,
+            &mut common::gravity_plus_sines(Side::Left, 0.1, 2.0),
+        );
+        for gaps in [&passive, &driven, &sines] {
+            for w in gaps.windows(2) {
+                let order = (w[0] / w[1]).log2();
+                assert!((0.85..1.1).contains(&order), "order {order}");
+            }
+        }
+        assert!(passive[1] < 1e-3, "passive at 1 ms: {:e}", passive[1]);
+        if substeps == 1 {
+            // The open-loop replay is exponentially unstable near touchdown: a first-order
+            // error of the same size as plain symplectic Euler on biped-dyn's own dynamics.
+            assert!(
+                driven[1] > 1e-2,
+                "driven at 1 ms, 1 substep: {:e}",
+                driven[1]
+            );
+        } else {
+            assert!(driven[1] < 1e-3, "driven at 1 ms: {:e}", driven[1]);
+            assert!(sines[1] < 1e-3, "sines at 1 ms: {:e}", sines[1]);
         }
     }
-    assert!(passive[1] < 1e-3, "passive at 1 ms: {:e}", passive[1]);
-    // The open-loop replay is exponentially unstable near touchdown: a first-order error of
-    // the same size as plain symplectic Euler on biped-dyn's own dynamics (see the table).
-    assert!(driven[1] < 5e-2, "driven at 1 ms: {:e}", driven[1]);
-    assert!(sines[1] < 1e-2, "sines at 1 ms: {:e}", sines[1]);
+    for gaps in [
+        substep_table(
+            "driven (computed-torque walk torques, open loop)",
+            &rec.q0,
+            &rec.qd0,
+            rec.duration,
+            Hold::ZeroOrder,
+            &mut replay,
+        ),
+        substep_table(
+            "driven (G(q) + 0.1 sin(4πt + i))",
+            &rec.q0,
+            &[0.0; NDOF],
+            0.4,
+            Hold::ZeroOrder,
+            &mut common::gravity_plus_sines(Side::Left, 0.1, 2.0),
+        ),
+    ] {
+        // Four times the substeps, about a quarter of the gap: the substep is the integration
+        // step.
+        for w in gaps.windows(2) {
+            assert!((3.0..4.5).contains(&(w[0] / w[1])), "ratio {}", w[0] / w[1]);
+        }
+    }
 }

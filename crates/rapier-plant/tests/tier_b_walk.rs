@@ -13,21 +13,21 @@ fn options(dt: f64) -> WalkOptions {
     }
 }
 
-/// (b) + (c): one step (the first touchdown) at dt = 5e-5 s (the paper's gains diverge with a
-/// 1e-4 s hold on rapier and on biped-dyn's own plant alike), then the impact comparison.
+/// (b) + (c): one step (the first touchdown) at dt = 2e-5 s (at 5e-5 the robot falls after its
+/// first touchdown), then the impact comparison.
 ///
-/// Expected discrepancy of (c): rapier's impact is a soft contact (2 kHz constraint, a few
-/// steps long) followed by the bilateral hold joint, while the map is instantaneous and
-/// plastic; with the controller's torques acting through the impact the post-impact rates
-/// differ by up to ~1× the size of the post-impact rates and the landing impulse over 1 ms by
-/// a factor ~2 (measured at dt = 5e-5: rate gap 1.20 rad/s at a scale of 1.42 rad/s; impulse
-/// 0.48 vs 0.23 N·s). The bounds below are those, with margin; they check sign and order of
-/// magnitude, not agreement.
+/// rapier's impact is its soft contact (2 kHz constraint) bringing the landing foot to rest
+/// over a few tenths of a millisecond, the controller's output held meanwhile; the map is
+/// instantaneous and plastic. Measured here: contact over 11 steps (0.22 ms), post-impact rate
+/// gap 0.067 rad/s at a rate scale of 1.33 rad/s, landing impulse 0.198 N·s against the map's
+/// 0.173 N·s (vertical). The bounds are those with margin; they fail on the old protocol
+/// (hold created after one contact step, controller running through the impact: rate gap 1.2
+/// rad/s, impulse ×2).
 #[test]
 fn one_step_and_impact_on_rapier() {
     let mut setup = Setup::paper(ControllerCase::Arc);
     setup.simulation.steps = 1;
-    let walk = walk_on_rapier(&setup, &options(5e-5)).expect("setup builds");
+    let walk = walk_on_rapier(&setup, &options(2e-5)).expect("setup builds");
     assert!(
         matches!(walk.result.outcome, Outcome::Completed),
         "outcome {:?}",
@@ -35,30 +35,44 @@ fn one_step_and_impact_on_rapier() {
     );
     let td = walk.touchdowns.first().expect("a touchdown");
     eprintln!(
-        "rate gap {:.3} (window {:.3}) at scale {:.3}; impulse rapier {:?} window {:?} map {:?}",
+        "contact steps {}; rate gap {:.3} (window {:.3}) at scale {:.3}; impulse rapier {:?} \
+         (solver's normal part {:?}) window {:?} map {:?}",
+        td.contact_steps,
         td.rate_gap(),
         td.rate_gap_window(),
         td.rate_scale(),
         td.contact_impulse,
+        td.contact_normal_impulse,
         td.impulse_window,
         td.map.impulse
     );
-    assert!(td.map.impulse.z > 0.0);
-    assert!(td.impulse_window.z > 0.0);
-    let ratio = td.impulse_window.z / td.map.impulse.z;
-    assert!((0.3..4.0).contains(&ratio), "impulse ratio {ratio}");
+    // the momentum balance and rapier's own normal impulse agree (flat ground: normal = z)
+    let normal_gap = (td.contact_impulse.z - td.contact_normal_impulse.z).abs();
     assert!(
-        td.rate_gap_window() < 2.0 * td.rate_scale(),
+        normal_gap < 0.02 * td.contact_normal_impulse.z,
+        "{normal_gap:e}"
+    );
+    let ratio = td.contact_impulse.z / td.map.impulse.z;
+    assert!((0.8..1.3).contains(&ratio), "impulse ratio {ratio}");
+    assert!(
+        td.rate_gap() < 0.1 * td.rate_scale(),
         "rate gap {} vs scale {}",
-        td.rate_gap_window(),
+        td.rate_gap(),
         td.rate_scale()
+    );
+    // the contact has done the impact: the landing tip barely moves afterwards
+    assert!(
+        td.landing_velocity[1].norm() < 0.02,
+        "{:?}",
+        td.landing_velocity
     );
     // the stance foot is held: slip below 1 µm
     assert!(walk.slip.iter().all(|s| *s < 1e-6), "slip {:?}", walk.slip);
 }
 
-/// Ten steps at dt = 2e-5 s (release: ~16 s; 10 steps complete, final errors within ~2.1× of
-/// biped-dyn's, β̂ close to biped-dyn's). `#[ignore]`d: far too slow unoptimised.
+/// Ten steps at dt = 2e-5 s (release: ~9 s; 10 steps complete, step-end errors within 10 % of
+/// biped-dyn's but one step, post-impact rate gaps 0.04–0.12 rad/s). `#[ignore]`d: slow
+/// unoptimised.
 #[test]
 #[ignore = "slow in debug: cargo test --release -p rapier-plant -- --ignored"]
 fn ten_steps_on_rapier() {
@@ -70,6 +84,13 @@ fn ten_steps_on_rapier() {
         "outcome {:?}",
         walk.result.outcome
     );
+    let mut gaps: Vec<f64> = walk
+        .touchdowns
+        .iter()
+        .map(|td| td.rate_gap() / td.rate_scale())
+        .collect();
+    gaps.sort_by(f64::total_cmp);
+    assert!(gaps[gaps.len() / 2] < 0.1, "relative rate gaps {gaps:?}");
     let m = run_metrics(&walk.result, setup.plant.masses);
     let reference = run_metrics(&setup.run().expect("biped-dyn runs"), setup.plant.masses);
     for (a, b) in m.steps.iter().zip(&reference.steps) {

@@ -22,6 +22,7 @@ from arcbiped.experiments.common import IMPACT_WINDOW, metrics_markdown, metrics
 from arcbiped.experiments.compare import CompareConfig, run_compare
 from arcbiped.experiments.fig3 import Fig3Config, run_fig3
 from arcbiped.experiments.fig4 import Fig4Config, run_fig4
+from arcbiped.experiments.plant_comparison import plant_section, run_plant_comparison
 from arcbiped.experiments.runner import run_all
 
 __all__ = ["claims", "write_results"]
@@ -158,8 +159,8 @@ def _sampled_runs(steps: int) -> dict[str, Record]:
 def write_results(
     out: str | os.PathLike[str], *, work: str | os.PathLike[str], long_steps: int = 50
 ) -> Path:
-    """Runs fig3, fig4, compare (3 steps), the long walks and the sampled-data runs into
-    ``work`` and writes the Markdown document to ``out``."""
+    """Runs fig3, fig4, compare (3 steps), the long walks, the sampled-data runs and ARC on
+    both plants (10 steps) into ``work`` and writes the Markdown document to ``out``."""
     work_dir = Path(work)
     fig3 = run_fig3(work_dir / "fig3", Fig3Config())
     fig4 = run_fig4(work_dir / "fig4", Fig4Config(convergence_check=False))
@@ -170,6 +171,7 @@ def write_results(
         work_dir / "fig4_long", Fig4Config(steps=long_steps, convergence_check=False)
     )
     sampled = _sampled_runs(3)
+    plants = run_plant_comparison(work_dir / "plants")
     setup = Fig3Config().setup
     beta0_error = float(
         np.linalg.norm(np.subtract(setup.controller.gains.beta_hat0, setup.robot.masses))
@@ -177,7 +179,17 @@ def write_results(
     short = claims(fig3, compare, fig4, beta0_error)
     long = claims(fig3_long, compare_long, fig4_long, beta0_error)
     text = _document(
-        fig3, fig3_long, compare, compare_long, fig4, fig4_long, sampled, short, long, long_steps
+        fig3,
+        fig3_long,
+        compare,
+        compare_long,
+        fig4,
+        fig4_long,
+        sampled,
+        short,
+        long,
+        long_steps,
+        plant_section(plants),
     )
     path = Path(out)
     path.parent.mkdir(parents=True, exist_ok=True)
@@ -212,6 +224,7 @@ def _document(
     short: list[dict[str, str]],
     long: list[dict[str, str]],
     long_steps: int,
+    plants: str,
 ) -> str:
     return f"""# Results: the paper's claims, reproduced
 
@@ -254,6 +267,7 @@ robust term's transition slope and the smallest eigenvalue of M give local rates
 1e6 s⁻¹.
 
 {metrics_markdown(sampled)}
+{plants}
 Files (figures, metrics.json, metrics.md, config.toml of every run) are under the `--work`
 directory of the command that generated this page.
 """
