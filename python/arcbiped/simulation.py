@@ -362,7 +362,8 @@ def simulate(
         ``"rapier"`` (the independent rapier plant: free root, contact impacts, a held
         stance foot; the controller still uses arcbiped's own model).
     :param rapier_dt: rapier's step and the control period there (s); the paper's gains need
-        ≤ 2e-5 s (at 5e-5 the robot falls after its first touchdown).
+        ≤ 2e-5 s for an impact close to the rigid map (at 5e-5 it still walks, with
+        post-impact rates off by up to 4 rad/s; at 1e-4 it fails, as on the ideal plant).
     :raises InvalidParameterError: invalid settings, unbuildable gains or gait.
     :raises ShapeError: a list or matrix of the wrong length.
     """

@@ -66,10 +66,11 @@ fn plant_dict<'py>(py: Python<'py>, w: &WalkResult, dt: f64) -> PyResult<Bound<'
 ///
 /// :param setup: a setup dict (as for ``simulate``).
 /// :param dt: rapier's time step and the control period (s); the paper's gains need
-///     ``dt`` ≤ 2e-5 (at 5e-5 the robot falls after its first touchdown).
+///     ``dt`` ≤ 2e-5 for an impact close to the rigid map (at 5e-5 it still walks, with
+///     post-impact rates off by up to 4 rad/s; at 1e-4 it fails, as on the ideal plant).
 /// :returns: the ``simulate`` dict plus ``plant`` (``name``, ``dt``, ``slip`` and ``sink`` per
 ///     step in m, ``touchdowns``: rapier's post-impact rates and landing impulse (over the
-///     ``contact_steps`` its contact took to bring the foot to rest) next to arcbiped's impact
+///     ``contact_steps`` its contact took to complete the impact) next to arcbiped's impact
 ///     map at rapier's pre-impact state).
 /// :raises InvalidParameterError: an invalid setup or a non-positive ``dt``.
 #[pyfunction]

@@ -14,7 +14,7 @@ use rapier_plant::{ContactOptions, WalkOptions, walk_on_rapier};
 fn main() {
     let args: Vec<String> = std::env::args().collect();
     let steps: usize = args.get(1).and_then(|s| s.parse().ok()).unwrap_or(10);
-    let dt: f64 = args.get(2).and_then(|s| s.parse().ok()).unwrap_or(1e-4);
+    let dt: f64 = args.get(2).and_then(|s| s.parse().ok()).unwrap_or(1e-5);
     let softness = args
         .get(3)
         .and_then(|s| s.parse::<f64>().ok())

@@ -12,13 +12,14 @@
 //!    in the paper's impact model — and the ankle torques have nothing to push against in that
 //!    step, so they are not applied;
 //! 3. step rapier; if the swing foot's contact carried a positive normal impulse in that step,
-//!    the impact has begun (if it did not, the old foot is held again at its old anchor: a
+//!    the impact has begun (if it did not, the old foot is held again where it now is: a
 //!    missed anticipation, counted). rapier's contact (restitution 0, friction) then does the
 //!    impact: the steps go on, the controller's output and state held, until the foot's
-//!    contact point is at rest (`landing_speed`, at most `landing_time_max`). A few tenths of a
-//!    millisecond, during which a controller running on would react to the velocity jump with
-//!    its full sliding gain and press the foot into the ground (tried: rate gaps of 0.35–1.5
-//!    rad/s and twice the map's impulse, against 0.03–0.12 rad/s with the output held).
+//!    contact point no longer approaches the ground nor slides (`landing_speed`), or the
+//!    contact stops pushing (a rebound), at most `landing_time_max`. Two or three steps at
+//!    1e-5 s, during which a controller running on would react to the velocity jump with its
+//!    full sliding gain and press the foot into the ground (tried: rate gaps of 0.35–1.5
+//!    rad/s and twice the map's impulse).
 //! 4. the impact complete, the new stance tip is held by a spherical impulse joint, the labels
 //!    switch, `Gait::on_impact` re-plans with the controller's β̂, `set_mode` and
 //!    `reset_at_step_start` are called with the mapped post-impact state.
@@ -53,11 +54,13 @@ pub struct WalkOptions {
     /// Record a row every this many rapier steps (plus pre/post-impact rows). Default 10.
     pub record_every: usize,
     /// Steps after the touchdown over which the hold's impulses and the settled post-impact
-    /// rates are also taken. Default 10 (0.1 ms at dt = 1e-5 s).
+    /// rates are also taken. Default 10 (0.1 ms at the default dt = 1e-5 s).
     pub impulse_window: usize,
-    /// The contact has completed the impact when the speed of the landing foot's contact point
-    /// is at most this (m/s); only then is the tip held and the controller reset. Default 1e-2
-    /// (landing speeds are 0.3–0.5 m/s).
+    /// The contact has completed the impact when the landing foot's contact point approaches
+    /// the ground at most this fast and slides at most this fast (m/s), or when the contact
+    /// stops pushing; only then is the tip held and the controller reset. Default 1e-2
+    /// (landing speeds are 0.3–0.5 m/s). Ending on a rebound, the tip is held where it is,
+    /// a few µm above the ground at most.
     pub landing_speed: f64,
     /// At most this long in contact (s) before the tip is held anyway. Default 1e-3.
     pub landing_time_max: f64,
@@ -95,12 +98,13 @@ pub struct TouchdownRecord {
     pub qd_plus_window: [f64; NDOF],
     /// arcbiped's rigid plastic impact map at (q⁻, q̇⁻), true masses.
     pub map: ImpactOutcome,
-    /// Rapier steps the contact took to bring the landing tip to rest (the impact's duration
-    /// is `contact_steps · dt`).
+    /// Rapier steps the contact took to complete the impact (`WalkOptions::landing_speed`; the
+    /// impact's duration is `contact_steps · dt`).
     pub contact_steps: usize,
     /// Impulse of the ground on the landing foot over the contact steps (N·s, world), from the
-    /// momentum balance Δp = J_landing + J_old + m g·duration (rapier reports only the normal
-    /// part of a contact impulse).
+    /// momentum balance Δp = J_landing + J_old + (0, 0, −m g)·duration (rapier reports only the
+    /// normal part of a contact impulse, so the old foot's friction, at most μ times its small
+    /// normal impulse, is counted in J_landing).
     pub contact_impulse: Vector3<f64>,
     /// The normal part as rapier's contact solver reports it (N·s, world).
     pub contact_normal_impulse: Vector3<f64>,
@@ -118,7 +122,7 @@ pub struct TouchdownRecord {
     pub landing_velocity: [Vector3<f64>; 2],
 }
 
-/// A touchdown in progress: the contact is bringing the landing tip to rest. Holds the
+/// A touchdown in progress: the contact is stopping the landing foot. Holds the
 /// pre-impact sample (state, reference, torque and controller state at the start of the first
 /// contact step) and what the contact steps have accumulated.
 struct Landing {
@@ -383,7 +387,7 @@ pub fn walk_on_rapier(setup: &Setup, options: &WalkOptions) -> Result<WalkResult
             };
             if let Some(l) = &landing {
                 // an impact in progress: the controller's output and state are held until the
-                // contact has brought the foot to rest, so that the controller meets the
+                // contact has completed it, so that the controller meets the
                 // impact as one instant, as in the paper's model
                 u = l.u;
                 xdot.fill(0.0);
@@ -449,6 +453,8 @@ pub fn walk_on_rapier(setup: &Setup, options: &WalkOptions) -> Result<WalkResult
             if anticipate {
                 plant.release();
             }
+            // the controller state at the start of this step, kept if it begins an impact
+            let xc_start = (anticipate && landing.is_none()).then(|| xc.clone());
             for (i, x) in xc.iter_mut().enumerate() {
                 *x += dt * xdot[i];
             }
@@ -488,7 +494,8 @@ pub fn walk_on_rapier(setup: &Setup, options: &WalkOptions) -> Result<WalkResult
                 if impulse_sw.z <= 0.0 {
                     out.missed_anticipations += 1;
                     if let Some((held, _)) = old_anchor {
-                        // re-hold the old foot (it stayed on the ground while released)
+                        // re-hold the old foot where it is (it stayed on the ground while
+                        // released)
                         if let Err(e) = plant.hold(held) {
                             break 'run fail(FailureKind::ModelFailure, t, k, q, qd, e.to_string());
                         }
@@ -524,7 +531,7 @@ pub fn walk_on_rapier(setup: &Setup, options: &WalkOptions) -> Result<WalkResult
                     q_d,
                     qd_d,
                     u,
-                    xc: xc.clone(),
+                    xc: xc_start.unwrap_or_else(|| xc.clone()),
                     beta,
                     f_norm,
                     map,
@@ -535,13 +542,16 @@ pub fn walk_on_rapier(setup: &Setup, options: &WalkOptions) -> Result<WalkResult
                     velocity_before: landing_v0,
                 });
             }
-            // the contact has completed the impact once the foot's contact point is (nearly)
-            // at rest
+            // the contact has completed the impact once the foot's contact point no longer
+            // approaches the ground and does not slide
             let landing_v1 = plant.foot_velocity(swing);
-            let contact_speed = plant.foot_contact_velocity(swing).norm();
+            let contact_velocity = plant.foot_contact_velocity(swing);
+            let at_rest = contact_velocity.z >= -options.landing_speed
+                && contact_velocity.xy().norm() <= options.landing_speed;
+            // or once the contact has stopped pushing (the foot left the ground again)
+            let released = impulse_sw.z <= 0.0;
             let Some(l) = landing.take_if(|l| {
-                contact_speed <= options.landing_speed
-                    || l.steps as f64 * dt >= options.landing_time_max
+                at_rest || released || l.steps as f64 * dt >= options.landing_time_max
             }) else {
                 continue;
             };

@@ -57,7 +57,8 @@ fn side_of_leg(leg: usize) -> Side {
 /// Settings of the contact plant.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ContactOptions {
-    /// Step (s). The paper's gains need control at ~10 kHz, so 1e-4 by default.
+    /// Step (s), also the control period. Default 1e-5: the impact matches the rigid map at
+    /// ≤ 2e-5 s, and at 1e-4 s the paper's gains fail (docs/rapier.md).
     pub dt: f64,
     /// `num_solver_iterations` (rapier's substeps per step). Default 1.
     pub substeps: usize,
@@ -82,7 +83,7 @@ pub struct ContactOptions {
 impl Default for ContactOptions {
     fn default() -> Self {
         Self {
-            dt: 1e-4,
+            dt: 1e-5,
             substeps: 1,
             pgs_iterations: 16,
             foot_radius: 0.005,
@@ -791,7 +792,8 @@ impl ContactPlant {
         Some(-Vector3::new(j.impulses[0], j.impulses[1], j.impulses[2]))
     }
 
-    /// Contact impulse of the ground on a foot during the last step (N·s, world).
+    /// Contact impulse of the ground on a foot during the last step (N·s, world): its normal
+    /// part only (rapier's `total_impulse` leaves friction out).
     #[must_use]
     pub fn contact_impulse(&self, side: Side) -> Vector3<f64> {
         let foot = self.legs[leg_index(side)].foot;

@@ -44,6 +44,10 @@
 //!   `PlantOptions::exact()` uses 1, so `dt` is the integration step; the Tier A comparisons at
 //!   a 1 ms step use 64 (`PlantOptions::substeps`): the plant still takes its torques and
 //!   gives its state every 1 ms, and integrates with a 15.6 µs substep.
+//! - **Contact impulses are normal-only**: a contact pair's `total_impulse` leaves friction
+//!   out; Tier B takes the landing impulse from the robot's momentum balance instead.
+//! - **The impulse joint's impulse is on body 1**: the hold's `impulses` act on the ground
+//!   body; the held shank gets the opposite (checked against quasi-static support, +m g dt).
 //! - **Sleeping, CCD, velocity clamp**: `can_sleep(false)` on every body, `max_ccd_substeps = 0`
 //!   (its motion clamping must never act), `normalized_max_linear_velocity = f64::MAX`
 //!   (default 400 m/s), body linear/angular damping 0.

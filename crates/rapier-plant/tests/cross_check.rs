@@ -241,21 +241,25 @@ fn table(
         };
         let mut plant = RapierPlant::with_options(params, Side::Left, dt, options).unwrap();
         let rapier = rapier_trajectory(&mut plant, q0, qd0, horizon, law).unwrap();
-        let se =
-            symplectic_euler_trajectory(params, Side::Left, q0, qd0, horizon, dt, law).unwrap();
         let g = rapier.max_gap(&reference).unwrap();
-        let s = se.max_gap(&reference).unwrap();
-        let rs = rapier.max_gap(&se).unwrap();
         line += &format!(
-            "\n  dt {:>5.2} ms: rapier−ref {:.3e} (q{} t {:.3} s, q̇ {:.2e}) | SE(biped-dyn)−ref {:.3e} | rapier−SE {:.3e}",
+            "\n  dt {:>5.2} ms: rapier−ref {:.3e} (q{} t {:.3} s, q̇ {:.2e})",
             dt * 1e3,
             g.q,
             g.q_joint + 1,
             g.q_time,
-            g.qd,
-            s.q,
-            rs.q
+            g.qd
         );
+        // biped-dyn's dynamics under rapier's one-stage scheme: comparable at one substep only
+        if substeps == 1 {
+            let se =
+                symplectic_euler_trajectory(params, Side::Left, q0, qd0, horizon, dt, law).unwrap();
+            line += &format!(
+                " | SE(biped-dyn)−ref {:.3e} | rapier−SE {:.3e}",
+                se.max_gap(&reference).unwrap().q,
+                rapier.max_gap(&se).unwrap().q
+            );
+        }
         gaps.push(g.q);
     }
     let orders: Vec<String> = gaps
@@ -304,7 +308,7 @@ fn substep_table(
 
 const SUBSTEP_COUNTS: [usize; 4] = [1, 4, 16, 64];
 
-/// The full-step study (release: ~20 s; debug: many minutes). At one substep (rapier's step
+/// The full-step study (release: ~15 s; debug: many minutes). At one substep (rapier's step
 /// is its integration step) the driven gap at 1 ms is the first-order error of symplectic Euler
 /// itself; with [`SUBSTEPS`] substeps of the same 1 ms step it is inside the 1e-3 rad target.
 #[test]

@@ -13,16 +13,16 @@ fn options(dt: f64) -> WalkOptions {
     }
 }
 
-/// (b) + (c): one step (the first touchdown) at dt = 2e-5 s (at 5e-5 the robot falls after its
-/// first touchdown), then the impact comparison.
+/// (b) + (c): one step (the first touchdown) at dt = 2e-5 s (at 5e-5 the loop still walks but
+/// its impact is far from the map's), then the impact comparison.
 ///
-/// rapier's impact is its soft contact (2 kHz constraint) bringing the landing foot to rest
-/// over a few tenths of a millisecond, the controller's output held meanwhile; the map is
-/// instantaneous and plastic. Measured here: contact over 11 steps (0.22 ms), post-impact rate
-/// gap 0.067 rad/s at a rate scale of 1.33 rad/s, landing impulse 0.198 N·s against the map's
-/// 0.173 N·s (vertical). The bounds are those with margin; they fail on the old protocol
-/// (hold created after one contact step, controller running through the impact: rate gap 1.2
-/// rad/s, impulse ×2).
+/// rapier's impact is its soft contact (2 kHz constraint) stopping the landing foot within a
+/// few steps, the controller's output held meanwhile; the map is instantaneous and plastic.
+/// Measured here: contact over 3 steps, post-impact rate gap 0.171 rad/s at the end of the
+/// contact (a small rebound, +2 cm/s) and 0.108 rad/s once the hold has acted, at a rate scale
+/// of 1.33 rad/s; landing impulse 0.193 N·s against the map's 0.173 N·s (vertical). The bounds
+/// are those with margin; they fail on the first protocol (hold created after one contact
+/// step, controller running through the impact: rate gap 1.2 rad/s, impulse ×2).
 #[test]
 fn one_step_and_impact_on_rapier() {
     let mut setup = Setup::paper(ControllerCase::Arc);
@@ -55,14 +55,15 @@ fn one_step_and_impact_on_rapier() {
     let ratio = td.contact_impulse.z / td.map.impulse.z;
     assert!((0.8..1.3).contains(&ratio), "impulse ratio {ratio}");
     assert!(
-        td.rate_gap() < 0.1 * td.rate_scale(),
-        "rate gap {} vs scale {}",
+        td.rate_gap() < 0.15 * td.rate_scale() && td.rate_gap_window() < 0.1 * td.rate_scale(),
+        "rate gap {} ({} later) vs scale {}",
         td.rate_gap(),
+        td.rate_gap_window(),
         td.rate_scale()
     );
     // the contact has done the impact: the landing tip barely moves afterwards
     assert!(
-        td.landing_velocity[1].norm() < 0.02,
+        td.landing_velocity[1].norm() < 0.05,
         "{:?}",
         td.landing_velocity
     );
@@ -70,9 +71,9 @@ fn one_step_and_impact_on_rapier() {
     assert!(walk.slip.iter().all(|s| *s < 1e-6), "slip {:?}", walk.slip);
 }
 
-/// Ten steps at dt = 2e-5 s (release: ~9 s; 10 steps complete, step-end errors within 10 % of
-/// biped-dyn's but one step, post-impact rate gaps 0.04–0.12 rad/s). `#[ignore]`d: slow
-/// unoptimised.
+/// Ten steps at dt = 2e-5 s (release: ~12 s; 10 steps complete, step-end errors within 20 % of
+/// biped-dyn's, post-impact rate gaps once the hold has acted 4–9 % of the rate scale).
+/// `#[ignore]`d: slow unoptimised.
 #[test]
 #[ignore = "slow in debug: cargo test --release -p rapier-plant -- --ignored"]
 fn ten_steps_on_rapier() {
@@ -84,18 +85,20 @@ fn ten_steps_on_rapier() {
         "outcome {:?}",
         walk.result.outcome
     );
-    let mut gaps: Vec<f64> = walk
+    let gaps: Vec<f64> = walk
         .touchdowns
         .iter()
-        .map(|td| td.rate_gap() / td.rate_scale())
+        .map(|td| td.rate_gap_window() / td.rate_scale())
         .collect();
-    gaps.sort_by(f64::total_cmp);
-    assert!(gaps[gaps.len() / 2] < 0.1, "relative rate gaps {gaps:?}");
+    assert!(
+        gaps.iter().all(|g| *g < 0.12),
+        "relative rate gaps {gaps:?}"
+    );
     let m = run_metrics(&walk.result, setup.plant.masses);
     let reference = run_metrics(&setup.run().expect("biped-dyn runs"), setup.plant.masses);
     for (a, b) in m.steps.iter().zip(&reference.steps) {
         assert!(
-            a.final_error_inf < 3.0 * b.final_error_inf + 5e-3,
+            (a.final_error_inf - b.final_error_inf).abs() < 0.25 * b.final_error_inf,
             "step {}: {} vs {}",
             a.index,
             a.final_error_inf,

@@ -32,7 +32,7 @@ class TouchdownRow:
     step: int
     #: Largest drift of the held stance foot during the step (m).
     slip: float
-    #: How long rapier's contact took to bring the landing foot to rest (s).
+    #: How long rapier's contact took to complete the impact (s).
     contact_time: float
     #: max_i abs(q̇⁺_rapier,i − q̇⁺_map,i) when the contact had completed the impact (rad/s).
     rate_gap: float
@@ -94,8 +94,8 @@ def plant_section(docs: Mapping[str, Any]) -> str:
     rows = touchdown_rows(plant)
     table = [
         "| touchdown | stance slip (m) | contact (ms) | max abs(q̇⁺ − q̇⁺_map) (rad/s): end of "
-        "contact / 10 steps later | max abs(q̇⁺_map) (rad/s) | landing impulse rapier (N·s) | "
-        "map (N·s) |",
+        "contact / 10 steps later, tip held | max abs(q̇⁺_map) (rad/s) | "
+        "landing impulse rapier (N·s) | map (N·s) |",
         "|---|---|---|---|---|---|---|",
     ]
     for r in rows:
@@ -124,8 +124,9 @@ def plant_section(docs: Mapping[str, Any]) -> str:
 
 ARC (the paper's setup) on rapier3d-f64 as an independent plant (`plant="rapier"`,
 docs/rapier.md): {rapier["cases"]["arc"]["integrator"]}. The touchdown impact is done by
-rapier's contact (friction 1, restitution 0) until the foot's contact point is at rest, the
-controller's output held meanwhile; the tip is then held by a spherical joint. Each touchdown
+rapier's contact (friction 1, restitution 0) until the foot's contact point no longer
+approaches the ground nor slides, or the contact stops pushing; the controller's output is held
+meanwhile, and the tip is then held by a spherical joint. Each touchdown
 is compared with arcbiped's rigid plastic impact map evaluated at rapier's state just before
 the contact. The stance slip measures the hold's drift. Summary: {summary}.
 
