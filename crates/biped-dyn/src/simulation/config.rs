@@ -2,6 +2,7 @@
 //! the limits that declare a failure, and the initial tracking error (MODEL.md §3.2, §4.2).
 
 use crate::NDOF;
+use crate::gait::Gait;
 use crate::integrator::{Dopri5Options, Method};
 
 /// The integrator of the continuous phases (the result states it; see docs/work-precision.md).
@@ -94,6 +95,29 @@ pub struct FailureLimits {
     pub scuff_depth: f64,
     /// A step is too short when it lasts less than this fraction of T_s. Default 0.5.
     pub min_step_fraction: f64,
+}
+
+impl FailureLimits {
+    /// Why step `k` (1-based), started at `step_start`, is too short if it ends at `end`:
+    /// step 1 starts at phase s0, so it is measured against its planned remainder
+    /// (1 − s0)·T_s; every later step against T_s (`gait` is still in step `k`).
+    #[must_use]
+    pub fn step_too_short(
+        &self,
+        gait: &Gait,
+        k: usize,
+        step_start: f64,
+        end: f64,
+    ) -> Option<String> {
+        let duration = end - step_start;
+        let planned = if k == 1 {
+            gait.planned_step_start() + gait.period() - step_start
+        } else {
+            gait.period()
+        };
+        (duration < self.min_step_fraction * planned)
+            .then(|| format!("step lasted {duration:.4} s of a planned {planned:.4} s"))
+    }
 }
 
 impl Default for FailureLimits {

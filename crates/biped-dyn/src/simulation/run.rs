@@ -482,22 +482,8 @@ fn run_steps(
             return failure(FailureKind::ModelFailure, te, k, &x_minus, e.to_string());
         }
         drop(cl);
-        let duration = te - step_start;
-        // step 1 starts at phase s0, so it is measured against its planned remainder
-        // (1 − s0)·T_s; every later step against T_s
-        let planned_duration = if k == 1 {
-            gait.planned_step_start() + period - step_start
-        } else {
-            period
-        };
-        if duration < config.limits.min_step_fraction * planned_duration {
-            return failure(
-                FailureKind::StepTooShort,
-                te,
-                k,
-                &x_minus,
-                format!("step lasted {duration:.4} s of a planned {planned_duration:.4} s"),
-            );
+        if let Some(why) = config.limits.step_too_short(gait, k, step_start, te) {
+            return failure(FailureKind::StepTooShort, te, k, &x_minus, why);
         }
         // impact with the plant's true masses, then relabeling
         let (q_minus, qd_minus) = state_parts(&x_minus);
