@@ -447,14 +447,19 @@ pub fn walk_on_rapier(setup: &Setup, options: &WalkOptions) -> Result<WalkResult
             let z_sw = plant.foot_position(swing).z;
             let armed = t >= gait.guard_arm_time();
             let anticipate = armed && 2.0 * z_sw - z_prev < 0.0;
-            let landing_v0 = plant.foot_velocity(swing);
-            let momentum_v0 = plant.linear_momentum();
+            // what an impact beginning in this step needs from its start: the landing foot's
+            // velocity, the robot's momentum and the controller state
+            let pre_contact = (anticipate && landing.is_none()).then(|| {
+                (
+                    plant.foot_velocity(swing),
+                    plant.linear_momentum(),
+                    xc.clone(),
+                )
+            });
             let old_anchor = plant.held();
             if anticipate {
                 plant.release();
             }
-            // the controller state at the start of this step, kept if it begins an impact
-            let xc_start = (anticipate && landing.is_none()).then(|| xc.clone());
             for (i, x) in xc.iter_mut().enumerate() {
                 *x += dt * xdot[i];
             }
@@ -488,9 +493,9 @@ pub fn walk_on_rapier(setup: &Setup, options: &WalkOptions) -> Result<WalkResult
                 l.old_foot_impulse += plant.contact_impulse(side);
                 l.steps += 1;
             } else {
-                if !anticipate {
+                let Some((velocity_before, momentum_before, xc_before)) = pre_contact else {
                     continue;
-                }
+                };
                 if impulse_sw.z <= 0.0 {
                     out.missed_anticipations += 1;
                     if let Some((held, _)) = old_anchor {
@@ -503,21 +508,8 @@ pub fn walk_on_rapier(setup: &Setup, options: &WalkOptions) -> Result<WalkResult
                     continue;
                 }
                 // first contact step of a touchdown on rapier
-                let duration = t - step_start;
-                let planned = if k == 1 {
-                    gait.planned_step_start() + period - step_start
-                } else {
-                    period
-                };
-                if duration < config.limits.min_step_fraction * planned {
-                    break 'run fail(
-                        FailureKind::StepTooShort,
-                        t,
-                        k,
-                        q,
-                        qd,
-                        format!("step lasted {duration:.4} s of {planned:.4} s"),
-                    );
+                if let Some(why) = config.limits.step_too_short(&gait, k, step_start, t) {
+                    break 'run fail(FailureKind::StepTooShort, t, k, q, qd, why);
                 }
                 let map = match impact_map(&setup.plant, side, &q, &qd) {
                     Ok(m) => m,
@@ -531,15 +523,15 @@ pub fn walk_on_rapier(setup: &Setup, options: &WalkOptions) -> Result<WalkResult
                     q_d,
                     qd_d,
                     u,
-                    xc: xc_start.unwrap_or_else(|| xc.clone()),
+                    xc: xc_before,
                     beta,
                     f_norm,
                     map,
-                    momentum_before: momentum_v0,
+                    momentum_before,
                     normal_impulse: impulse_sw,
                     old_foot_impulse: plant.contact_impulse(side),
                     steps: 1,
-                    velocity_before: landing_v0,
+                    velocity_before,
                 });
             }
             // the contact has completed the impact once the foot's contact point no longer

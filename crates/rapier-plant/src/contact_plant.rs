@@ -567,7 +567,7 @@ impl ContactPlant {
             let tip = pose * Pose::from_translation(Vector::new(0.0, 0.0, -l1));
             self.world.colliders[leg.foot].set_position(tip);
         }
-        for b in self.body_handles() {
+        for (b, _) in self.bodies() {
             self.world.bodies[b].reset_torques(false);
             self.world.bodies[b].reset_forces(false);
         }
@@ -578,26 +578,40 @@ impl ContactPlant {
         Ok(())
     }
 
-    fn body_handles(&self) -> Vec<RigidBodyHandle> {
-        std::iter::once(self.trunk)
-            .chain(self.legs.iter().flat_map(|l| [l.roll, l.thigh, l.shank]))
-            .collect()
+    /// Every body of the robot with its multibody link: the trunk, then per leg roll, thigh and
+    /// shank.
+    fn bodies(&self) -> [(RigidBodyHandle, usize); 7] {
+        let [left, right] = self.legs;
+        [
+            (self.trunk, self.trunk_link),
+            (left.roll, left.roll_link),
+            (left.thigh, left.thigh_link),
+            (left.shank, left.shank_link),
+            (right.roll, right.roll_link),
+            (right.thigh, right.thigh_link),
+            (right.shank, right.shank_link),
+        ]
+    }
+
+    /// Three rows of a link's body velocity J·v (world): `offset` 0 gives the linear velocity of
+    /// its centre of mass (rapier's body velocity), 3 its angular velocity.
+    fn link_velocity_rows(&self, link: usize, offset: usize) -> Vector3<f64> {
+        let mb = self.multibody();
+        let jac = mb.body_jacobian(link);
+        let v = mb.generalized_velocity();
+        Vector3::from_fn(|r, _| (0..v.len()).map(|c| jac[(offset + r, c)] * v[c]).sum())
     }
 
     fn link_state(&self, link: usize) -> LinkState {
-        let mb = self.multibody();
-        let l = mb.link(link).expect("every body has a link");
-        let pose = l.local_to_world();
-        let jac = mb.body_jacobian(link);
-        let v = mb.generalized_velocity();
-        let mut omega = Vector3::zeros();
-        for r in 0..3 {
-            omega[r] = (0..v.len()).map(|c| jac[(3 + r, c)] * v[c]).sum();
-        }
+        let pose = self
+            .multibody()
+            .link(link)
+            .expect("every body has a link")
+            .local_to_world();
         LinkState {
             rot: rot_to_na(pose.rotation),
             pos: na_vec(pose.translation),
-            omega,
+            omega: self.link_velocity_rows(link, 3),
         }
     }
 
@@ -624,20 +638,16 @@ impl ContactPlant {
 
     /// Velocity of a point fixed to a shank, given at its current world position (m/s).
     fn shank_point_velocity(&self, side: Side, point: &Vector3<f64>) -> Vector3<f64> {
-        let link = self.legs[leg_index(side)].shank_link;
-        let mb = self.multibody();
-        let l = mb.link(link).expect("every body has a link");
-        let jac = mb.body_jacobian(link);
-        let v = mb.generalized_velocity();
-        let mut spatial = [0.0; 6];
-        for (r, s) in spatial.iter_mut().enumerate() {
-            *s = (0..v.len()).map(|c| jac[(r, c)] * v[c]).sum();
-        }
-        // rapier's body velocity: linear velocity of the centre of mass, angular velocity
-        let rb = &self.world.bodies[self.legs[leg_index(side)].shank];
-        let com = na_vec(l.local_to_world() * rb.mass_properties().local_mprops.local_com);
-        let omega = Vector3::new(spatial[3], spatial[4], spatial[5]);
-        Vector3::new(spatial[0], spatial[1], spatial[2]) + omega.cross(&(point - com))
+        let leg = self.legs[leg_index(side)];
+        let pose = self
+            .multibody()
+            .link(leg.shank_link)
+            .expect("every body has a link")
+            .local_to_world();
+        let rb = &self.world.bodies[leg.shank];
+        let com = na_vec(pose * rb.mass_properties().local_mprops.local_com);
+        let omega = self.link_velocity_rows(leg.shank_link, 3);
+        self.link_velocity_rows(leg.shank_link, 0) + omega.cross(&(point - com))
     }
 
     /// Total linear momentum of the robot, Σ_i m_i v_com,i (kg·m/s, world), from each link's
@@ -645,28 +655,12 @@ impl ContactPlant {
     /// change is the sum of the external impulses: the ground's on the feet and gravity's.
     #[must_use]
     pub fn linear_momentum(&self) -> Vector3<f64> {
-        let mb = self.multibody();
-        let v = mb.generalized_velocity();
-        let links =
-            std::iter::once((self.trunk, self.trunk_link)).chain(self.legs.iter().flat_map(|l| {
-                [
-                    (l.roll, l.roll_link),
-                    (l.thigh, l.thigh_link),
-                    (l.shank, l.shank_link),
-                ]
-            }));
-        let mut p = Vector3::zeros();
-        for (body, link) in links {
-            let m = self.world.bodies[body].mass();
-            if m == 0.0 {
-                continue;
-            }
-            let jac = mb.body_jacobian(link);
-            for r in 0..3 {
-                p[r] += m * (0..v.len()).map(|c| jac[(r, c)] * v[c]).sum::<f64>();
-            }
-        }
-        p
+        self.bodies()
+            .iter()
+            .map(|&(body, link)| (self.world.bodies[body].mass(), link))
+            .filter(|&(m, _)| m > 0.0)
+            .map(|(m, link)| m * self.link_velocity_rows(link, 0))
+            .sum()
     }
 
     /// World position of the trunk's centre of mass (m).
@@ -852,7 +846,7 @@ impl ContactPlant {
                 * Vector3::new(tau[0], tau[1], tau[2]);
             torques.push((self.legs[st].shank, n));
         }
-        for b in self.body_handles() {
+        for (b, _) in self.bodies() {
             self.world.bodies[b].reset_torques(false);
         }
         for (b, n) in torques {

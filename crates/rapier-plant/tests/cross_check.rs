@@ -7,8 +7,8 @@ mod common;
 
 use biped_dyn::{BipedParams, NDOF, Side};
 use rapier_plant::{
-    Hold, PlantOptions, RapierPlant, TorqueLaw, compare_with_reference, rapier_trajectory,
-    reference_trajectory, symplectic_euler_trajectory,
+    Hold, PlantOptions, RapierPlant, TorqueLaw, Trajectory, compare_with_reference,
+    rapier_trajectory, reference_trajectory, symplectic_euler_trajectory,
 };
 
 const H_REF: f64 = 2.5e-4;
@@ -219,6 +219,25 @@ fn self_contacts_widen_the_gap() {
     assert!(bad > 20.0 * exact, "{bad:e} vs {exact:e}");
 }
 
+/// The exact rapier plant (paper robot, left stance) with `substeps` per step `dt`, run under
+/// `law`.
+fn rapier_run(
+    dt: f64,
+    substeps: usize,
+    q0: &[f64; NDOF],
+    qd0: &[f64; NDOF],
+    horizon: f64,
+    law: &mut TorqueLaw<'_>,
+) -> Trajectory {
+    let options = PlantOptions {
+        substeps,
+        ..PlantOptions::exact()
+    };
+    let mut plant =
+        RapierPlant::with_options(BipedParams::paper(), Side::Left, dt, options).unwrap();
+    rapier_trajectory(&mut plant, q0, qd0, horizon, law).unwrap()
+}
+
 fn table(
     name: &str,
     substeps: usize,
@@ -235,12 +254,7 @@ fn table(
         let reference =
             reference_trajectory(params, Side::Left, q0, qd0, horizon, dt, H_REF, hold, law)
                 .unwrap();
-        let options = PlantOptions {
-            substeps,
-            ..PlantOptions::exact()
-        };
-        let mut plant = RapierPlant::with_options(params, Side::Left, dt, options).unwrap();
-        let rapier = rapier_trajectory(&mut plant, q0, qd0, horizon, law).unwrap();
+        let rapier = rapier_run(dt, substeps, q0, qd0, horizon, law);
         let g = rapier.max_gap(&reference).unwrap();
         line += &format!(
             "\n  dt {:>5.2} ms: rapier−ref {:.3e} (q{} t {:.3} s, q̇ {:.2e})",
@@ -290,13 +304,7 @@ fn substep_table(
     let mut gaps = Vec::new();
     let mut line = String::new();
     for substeps in SUBSTEP_COUNTS {
-        let options = PlantOptions {
-            substeps,
-            ..PlantOptions::exact()
-        };
-        let mut plant = RapierPlant::with_options(params, Side::Left, dt, options).unwrap();
-        let g = rapier_trajectory(&mut plant, q0, qd0, horizon, law)
-            .unwrap()
+        let g = rapier_run(dt, substeps, q0, qd0, horizon, law)
             .max_gap(&reference)
             .unwrap();
         line += &format!("\n  {substeps:>3} substeps: rapier−ref {:.3e}", g.q);
