@@ -1,5 +1,6 @@
 """Type stubs of the native core ``arcbiped._native`` (Rust, PyO3)."""
 
+from collections.abc import Sequence
 from typing import Any, final
 
 import numpy as np
@@ -12,8 +13,10 @@ __all__ = [
     "InvalidParameterError",
     "NonFiniteError",
     "NotPositiveDefiniteError",
+    "Robot",
     "ShapeError",
     "SimulationError",
+    "UrdfError",
     "__version__",
     "certify",
     "check_batch",
@@ -44,6 +47,9 @@ class InvalidParameterError(ArcError, ValueError):
 
 class NotPositiveDefiniteError(ArcError, ValueError):
     """A matrix that must be symmetric positive definite is not."""
+
+class UrdfError(ArcError, ValueError):
+    """A URDF cannot be loaded: not XML, invalid, or using what arcbiped does not support."""
 
 class SimulationError(ArcError):
     """A simulation failed (raised by single, non-batched runs)."""
@@ -138,6 +144,71 @@ class Biped:
     @property
     def skeleton_segments(self) -> list[tuple[int, int]]:
         """Stick-figure segments as pairs of ``skeleton`` row indices."""
+
+_UncertainChoice = (
+    tuple[str, str] | tuple[str, str, tuple[float, float, float]] | tuple[str, str, ArrayLike]
+)
+
+@final
+class Robot:
+    """A robot loaded from a URDF: its rigid-body dynamics, frames and Slotine–Li regressor.
+
+    q follows :attr:`joint_names`; a floating base puts [x, y, z, yaw, pitch, roll] first.
+    Single-state methods take length-``ndof`` vectors; ``*_batch`` methods take (N, ndof).
+    """
+
+    @staticmethod
+    def from_urdf(
+        path_or_xml: str,
+        base: str = "fixed",
+        uncertain: Sequence[_UncertainChoice] | None = None,
+    ) -> Robot: ...
+    def with_uncertain(self, uncertain: Sequence[_UncertainChoice]) -> Robot: ...
+    @property
+    def name(self) -> str: ...
+    @property
+    def base(self) -> str: ...
+    @property
+    def ndof(self) -> int: ...
+    @property
+    def joint_names(self) -> list[str]: ...
+    @property
+    def joint_types(self) -> list[str]: ...
+    @property
+    def joint_limits(self) -> _Array:
+        """Shape (n, 4): [lower, upper, effort, velocity] per joint."""
+    @property
+    def frame_names(self) -> list[str]: ...
+    @property
+    def nparams(self) -> int: ...
+    @property
+    def parameter_names(self) -> list[str]: ...
+    @property
+    def parameters(self) -> _Array:
+        """β of the loaded robot, shape (p,)."""
+    def mass_matrix(self, q: ArrayLike) -> _Array: ...
+    def coriolis_matrix(self, q: ArrayLike, qd: ArrayLike) -> _Array: ...
+    def gravity(self, q: ArrayLike) -> _Array: ...
+    def inverse_dynamics(self, q: ArrayLike, qd: ArrayLike, qdd: ArrayLike) -> _Array: ...
+    def forward_dynamics(self, q: ArrayLike, qd: ArrayLike, tau: ArrayLike) -> _Array: ...
+    def frame_placement(self, q: ArrayLike, frame: str) -> tuple[_Array, _Array]:
+        """(R (3, 3), p (3,)) of the frame in world coordinates."""
+    def frame_position(self, q: ArrayLike, frame: str) -> _Array: ...
+    def frame_jacobian(self, q: ArrayLike, frame: str) -> _Array:
+        """Shape (6, n), rows (ω; ṗ) in world coordinates at the frame origin."""
+    def regressor(
+        self, q: ArrayLike, qd: ArrayLike, qdr: ArrayLike, qddr: ArrayLike
+    ) -> tuple[_Array, _Array]:
+        """(Y (n, p), f0 (n,)) with M q̈_r + C q̇_r + G = Y β + f0."""
+    def mass_matrix_batch(self, qs: ArrayLike) -> _Array: ...
+    def coriolis_matrix_batch(self, qs: ArrayLike, qds: ArrayLike) -> _Array: ...
+    def gravity_batch(self, qs: ArrayLike) -> _Array: ...
+    def inverse_dynamics_batch(self, qs: ArrayLike, qds: ArrayLike, qdds: ArrayLike) -> _Array: ...
+    def forward_dynamics_batch(self, qs: ArrayLike, qds: ArrayLike, taus: ArrayLike) -> _Array: ...
+    def regressor_batch(
+        self, qs: ArrayLike, qds: ArrayLike, qdrs: ArrayLike, qddrs: ArrayLike
+    ) -> tuple[_Array, _Array]:
+        """(Y (N, n, p), f0 (N, n))."""
 
 def mirror(q: ArrayLike) -> _Array:
     """D q with D = diag(−1, −1, 1, 1, 1, −1, −1, 1, 1): the left/right mirror map."""

@@ -17,6 +17,7 @@ pub mod linear_in_parameters;
 pub mod model;
 pub mod spatial;
 pub mod stability;
+pub mod urdf;
 pub mod workspace;
 
 pub use error::DynamicsError;

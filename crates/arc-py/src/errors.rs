@@ -6,7 +6,8 @@
 //! ├── NonFiniteError(ArcError, ValueError)             NaN or ±inf in an input
 //! ├── InvalidParameterError(ArcError, ValueError)      non-positive mass or length, bad gain, bad tree
 //! ├── NotPositiveDefiniteError(ArcError, ValueError)   a matrix that must be SPD is not
-//! └── SimulationError(ArcError)                        a simulation failure raised outside batches
+//! ├── SimulationError(ArcError)                        a simulation failure raised outside batches
+//! └── UrdfError(ArcError, ValueError)                  a URDF that is not XML, invalid or unsupported
 //! ```
 //!
 //! PyO3's `create_exception!` and `#[pyclass(extends = …)]` give a class one base only, so the
@@ -24,6 +25,7 @@
 
 use arc_core::DynamicsError;
 use arc_core::control::ControlError;
+use arc_core::urdf::UrdfError;
 use pyo3::exceptions::{PyException, PyValueError};
 use pyo3::prelude::*;
 use pyo3::sync::PyOnceLock;
@@ -47,17 +49,20 @@ pub enum ErrorKind {
     NotPositiveDefinite,
     /// `SimulationError(ArcError)`: a simulation failed (raised outside batch calls).
     Simulation,
+    /// `UrdfError(ArcError, ValueError)`: a URDF that cannot be loaded.
+    Urdf,
 }
 
 impl ErrorKind {
     /// Every class, base first (the order the classes are built in).
-    pub const ALL: [Self; 6] = [
+    pub const ALL: [Self; 7] = [
         Self::Arc,
         Self::Shape,
         Self::NonFinite,
         Self::InvalidParameter,
         Self::NotPositiveDefinite,
         Self::Simulation,
+        Self::Urdf,
     ];
 
     /// The Python class name.
@@ -70,6 +75,7 @@ impl ErrorKind {
             Self::InvalidParameter => "InvalidParameterError",
             Self::NotPositiveDefinite => "NotPositiveDefiniteError",
             Self::Simulation => "SimulationError",
+            Self::Urdf => "UrdfError",
         }
     }
 
@@ -88,6 +94,10 @@ impl ErrorKind {
                  (e.g. the mass matrix at a singular configuration)."
             }
             Self::Simulation => "A simulation failed (raised by single, non-batched runs).",
+            Self::Urdf => {
+                "A URDF cannot be loaded: not XML, invalid, or using what arcbiped does not \
+                 support (the message names the link or joint and its line and column)."
+            }
         }
     }
 
@@ -95,7 +105,11 @@ impl ErrorKind {
     const fn is_value_error(self) -> bool {
         matches!(
             self,
-            Self::Shape | Self::NonFinite | Self::InvalidParameter | Self::NotPositiveDefinite
+            Self::Shape
+                | Self::NonFinite
+                | Self::InvalidParameter
+                | Self::NotPositiveDefinite
+                | Self::Urdf
         )
     }
 
@@ -104,10 +118,10 @@ impl ErrorKind {
     }
 }
 
-static TYPES: PyOnceLock<[Py<PyType>; 6]> = PyOnceLock::new();
+static TYPES: PyOnceLock<[Py<PyType>; 7]> = PyOnceLock::new();
 
-/// Builds the six classes with `type(name, bases, namespace)`, base first.
-fn build_types(py: Python<'_>) -> PyResult<[Py<PyType>; 6]> {
+/// Builds the seven classes with `type(name, bases, namespace)`, base first.
+fn build_types(py: Python<'_>) -> PyResult<[Py<PyType>; 7]> {
     let make = |kind: ErrorKind, bases: Bound<'_, PyTuple>| -> PyResult<Py<PyType>> {
         let namespace = PyDict::new(py);
         namespace.set_item("__module__", EXCEPTION_MODULE)?;
@@ -136,6 +150,7 @@ fn build_types(py: Python<'_>) -> PyResult<[Py<PyType>; 6]> {
         child(ErrorKind::InvalidParameter)?,
         child(ErrorKind::NotPositiveDefinite)?,
         child(ErrorKind::Simulation)?,
+        child(ErrorKind::Urdf)?,
     ])
 }
 
@@ -204,6 +219,21 @@ pub fn control_err(py: Python<'_>, err: &ControlError) -> PyErr {
     }
 }
 
+/// Maps a URDF error: a bad file to `UrdfError`, an unknown name or a parameter choice that
+/// cannot be made to `InvalidParameterError`, a wrapped dynamics error as [`dynamics_err`].
+#[must_use]
+pub fn urdf_err(py: Python<'_>, err: &UrdfError) -> PyErr {
+    match err {
+        UrdfError::Dynamics(inner) => dynamics_err(py, inner),
+        UrdfError::UnknownName { .. }
+        | UrdfError::UnknownBase(..)
+        | UrdfError::BadParameterChoice { .. } => {
+            new_err(py, ErrorKind::InvalidParameter, err.to_string())
+        }
+        _ => new_err(py, ErrorKind::Urdf, err.to_string()),
+    }
+}
+
 /// `result.or_raise(py)?` turns a core `Result` into a `PyResult` with the mapped exception.
 pub trait OrRaise<T> {
     /// Maps the error to its arcbiped Python exception.
@@ -216,6 +246,12 @@ pub trait OrRaise<T> {
 impl<T> OrRaise<T> for Result<T, DynamicsError> {
     fn or_raise(self, py: Python<'_>) -> PyResult<T> {
         self.map_err(|err| dynamics_err(py, &err))
+    }
+}
+
+impl<T> OrRaise<T> for Result<T, UrdfError> {
+    fn or_raise(self, py: Python<'_>) -> PyResult<T> {
+        self.map_err(|err| urdf_err(py, &err))
     }
 }
 

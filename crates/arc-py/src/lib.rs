@@ -11,6 +11,7 @@ pub mod errors;
 pub mod gait;
 pub mod metrics;
 pub mod rapier;
+pub mod robot;
 pub mod setup;
 pub mod simulation;
 
@@ -81,6 +82,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<biped::PyBiped>()?;
     m.add_function(wrap_pyfunction!(biped::mirror, m)?)?;
     m.add_class::<gait::PyGait>()?;
+    m.add_class::<robot::PyRobot>()?;
     m.add_function(wrap_pyfunction!(setup::paper_setup, m)?)?;
     m.add_function(wrap_pyfunction!(setup::normalize_setup, m)?)?;
     m.add_function(wrap_pyfunction!(simulation::simulate, m)?)?;

@@ -2,10 +2,12 @@
 //! function validates its inputs (lengths, finiteness), overwrites its output, and has an
 //! allocating convenience twin where that is useful.
 
+mod batch;
 mod body_regressor;
 mod coriolis;
 mod energy;
 mod forward_dynamics;
+mod frame_jacobian;
 mod kinematics;
 mod mass_matrix;
 mod points;
@@ -16,9 +18,14 @@ mod slotine_li;
 mod validate;
 mod world;
 
+pub use batch::{
+    coriolis_matrix_batch, forward_dynamics_batch, gravity_batch, inverse_dynamics_batch,
+    mass_matrix_batch, regressor_batch,
+};
 pub use coriolis::coriolis_matrix_into;
 pub use energy::{kinetic_energy, potential_energy};
 pub use forward_dynamics::forward_dynamics_into;
+pub use frame_jacobian::frame_jacobian_into;
 pub use kinematics::update_kinematics;
 pub use mass_matrix::mass_matrix_into;
 pub use points::{

@@ -1,0 +1,575 @@
+//! `arcbiped.Robot`: any robot loaded from a URDF (binding of `arc_core::urdf::Robot` and the
+//! arc-core algorithms). Each method converts numpy ↔ Rust, calls the core and maps errors;
+//! batched methods release the GIL (`arc_core::algorithms` batch functions).
+
+use arc_core::Workspace;
+use arc_core::algorithms::{
+    self, coriolis_matrix_into, forward_dynamics_into, gravity_into, grouped_regressor_into,
+    mass_matrix_into, rnea_into,
+};
+use arc_core::urdf::{BaseKind, JointType, ParameterSelection, Robot, UncertainParameter};
+use nalgebra::{DMatrix, DVector, Vector3};
+use numpy::{PyArray1, PyArray2, PyArray3};
+use pyo3::prelude::*;
+
+use crate::conv::{self, Batch};
+use crate::errors::{ErrorKind, OrRaise, new_err};
+
+/// One entry of ``uncertain``: ``("link", name)``, ``("mass", name)``, ``("payload", frame)`` or
+/// ``("payload", frame, (x, y, z))``.
+fn read_choice(py: Python<'_>, item: &Bound<'_, PyAny>) -> PyResult<UncertainParameter> {
+    let bad = || {
+        new_err(
+            py,
+            ErrorKind::InvalidParameter,
+            format!(
+                "uncertain: expected (\"link\", name), (\"mass\", name), (\"payload\", frame) \
+                 or (\"payload\", frame, (x, y, z)), got {item}"
+            ),
+        )
+    };
+    let parts: Vec<Bound<'_, PyAny>> = item
+        .try_iter()
+        .map_err(|_| bad())?
+        .collect::<PyResult<_>>()?;
+    let text = |k: usize| -> PyResult<String> {
+        parts
+            .get(k)
+            .ok_or_else(bad)?
+            .extract::<String>()
+            .map_err(|_| bad())
+    };
+    match (text(0)?.as_str(), parts.len()) {
+        ("link", 2) => Ok(UncertainParameter::Link(text(1)?)),
+        ("mass", 2) => Ok(UncertainParameter::LinkMass(text(1)?)),
+        ("payload", 2) => Ok(UncertainParameter::Payload {
+            frame: text(1)?,
+            offset: Vector3::zeros(),
+        }),
+        ("payload", 3) => {
+            let offset = conv::read_vector("payload offset", &parts[2], 3)?;
+            conv::ensure_finite(py, "payload offset", offset.as_slice())?;
+            Ok(UncertainParameter::Payload {
+                frame: text(1)?,
+                offset: Vector3::from_column_slice(offset.as_slice()),
+            })
+        }
+        _ => Err(bad()),
+    }
+}
+
+/// A robot loaded from a URDF: its rigid-body dynamics, frames and Slotine–Li regressor.
+///
+/// q order is the order of :attr:`joint_names` (depth-first through the URDF, children in the
+/// order their joints appear in the file); map by name when comparing with other tools. A
+/// floating base puts six coordinates first: q = [x, y, z, yaw, pitch, roll, …] for the root
+/// link at p = (x, y, z) with orientation R = R_z(yaw) R_y(pitch) R_x(roll). Fixed joints are
+/// merged into their parent body; every link is a frame (:attr:`frame_names`). Arrays are
+/// float64; single-state methods take length-``ndof`` vectors, ``*_batch`` methods take
+/// (N, ``ndof``) arrays (one state per row) and release the GIL.
+///
+/// Build with :meth:`from_urdf`.
+#[pyclass(module = "arcbiped", name = "Robot")]
+pub struct PyRobot {
+    robot: Robot,
+    selection: ParameterSelection,
+    ws: Workspace,
+    matrix: DMatrix<f64>,
+}
+
+impl PyRobot {
+    fn with_selection(
+        py: Python<'_>,
+        robot: Robot,
+        choices: &[UncertainParameter],
+    ) -> PyResult<Self> {
+        let selection = robot.select_parameters(choices).or_raise(py)?;
+        let n = robot.ndof();
+        Ok(Self {
+            ws: Workspace::new(robot.model()),
+            matrix: DMatrix::zeros(n, n),
+            robot,
+            selection,
+        })
+    }
+
+    fn read(&self, py: Python<'_>, name: &str, obj: &Bound<'_, PyAny>) -> PyResult<Vec<f64>> {
+        let v = conv::read_vector(name, obj, self.robot.ndof())?;
+        conv::ensure_finite(py, name, v.as_slice())?;
+        Ok(v.into_vec())
+    }
+
+    fn read_rows<'py>(
+        &self,
+        py: Python<'py>,
+        name: &str,
+        obj: &Bound<'py, PyAny>,
+    ) -> PyResult<Batch<'py>> {
+        let n = self.robot.ndof();
+        let b = conv::read_batch(name, obj, n)?;
+        conv::ensure_finite_rows(py, name, b.as_slice(), n)?;
+        Ok(b)
+    }
+
+    fn same_rows(&self, py: Python<'_>, batches: &[(&str, &Batch<'_>)]) -> PyResult<usize> {
+        let n = self.robot.ndof();
+        let rows = batches[0].1.rows();
+        for (name, b) in batches {
+            if b.rows() != rows {
+                return Err(new_err(
+                    py,
+                    ErrorKind::Shape,
+                    format!(
+                        "{name}: expected shape ({rows}, {n}) like {}, got ({}, {n})",
+                        batches[0].0,
+                        b.rows()
+                    ),
+                ));
+            }
+        }
+        Ok(rows)
+    }
+
+    fn read_choices(
+        py: Python<'_>,
+        uncertain: &Bound<'_, PyAny>,
+    ) -> PyResult<Vec<UncertainParameter>> {
+        uncertain
+            .try_iter()?
+            .map(|item| read_choice(py, &item?))
+            .collect()
+    }
+}
+
+#[pymethods]
+impl PyRobot {
+    /// Loads a robot from a URDF file path or from the URDF's XML text.
+    ///
+    /// :param path_or_xml: a file path, or the XML itself (recognised by a leading ``<``).
+    /// :param base: ``"fixed"`` (the root link is the world) or ``"floating"`` (six coordinates
+    ///     x, y, z, yaw, pitch, roll ahead of the tree).
+    /// :param uncertain: the uncertain parameters β of :meth:`regressor`, a sequence of
+    ///     ``("link", name)`` (the link's ten parameters about its origin in its frame),
+    ///     ``("mass", name)`` (its mass at fixed geometry), ``("payload", frame)`` or
+    ///     ``("payload", frame, (x, y, z))`` (a point mass at that point of the frame, nominal 0).
+    ///     Default: the ten parameters of every moving link with mass.
+    /// :raises UrdfError: for a file that is not XML or a URDF that is invalid or unsupported
+    ///     (the message names the link or joint and its line and column).
+    /// :raises InvalidParameterError: for an unknown base or a bad ``uncertain`` entry.
+    #[staticmethod]
+    #[pyo3(signature = (path_or_xml, base = "fixed", uncertain = None))]
+    fn from_urdf(
+        py: Python<'_>,
+        path_or_xml: &str,
+        base: &str,
+        uncertain: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<Self> {
+        let base = base.parse::<BaseKind>().or_raise(py)?;
+        let robot = Robot::from_urdf(path_or_xml, base).or_raise(py)?;
+        let choices = match uncertain {
+            Some(u) => Self::read_choices(py, u)?,
+            None => robot.all_link_parameters(),
+        };
+        Self::with_selection(py, robot, &choices)
+    }
+
+    /// The same robot with another choice of uncertain parameters (see :meth:`from_urdf`).
+    fn with_uncertain(&self, py: Python<'_>, uncertain: &Bound<'_, PyAny>) -> PyResult<Self> {
+        let choices = Self::read_choices(py, uncertain)?;
+        Self::with_selection(py, self.robot.clone(), &choices)
+    }
+
+    /// The URDF robot name.
+    #[getter]
+    fn name(&self) -> &str {
+        self.robot.name()
+    }
+
+    /// ``"fixed"`` or ``"floating"``.
+    #[getter]
+    fn base(&self) -> &'static str {
+        match self.robot.base() {
+            BaseKind::Fixed => "fixed",
+            BaseKind::Floating => "floating",
+        }
+    }
+
+    /// Number of degrees of freedom n.
+    #[getter]
+    fn ndof(&self) -> usize {
+        self.robot.ndof()
+    }
+
+    /// The joint names in q order.
+    #[getter]
+    fn joint_names(&self) -> Vec<String> {
+        self.robot.joints().iter().map(|j| j.name.clone()).collect()
+    }
+
+    /// The joint types in q order: ``"revolute"``, ``"continuous"`` or ``"prismatic"``.
+    #[getter]
+    fn joint_types(&self) -> Vec<&'static str> {
+        self.robot
+            .joints()
+            .iter()
+            .map(|j| match j.kind {
+                JointType::Revolute => "revolute",
+                JointType::Continuous => "continuous",
+                JointType::Prismatic => "prismatic",
+            })
+            .collect()
+    }
+
+    /// Joint limits from the URDF, shape (n, 4): rows in q order, columns [lower, upper,
+    /// effort, velocity] (rad or m, N·m or N, rad/s or m/s; ±inf where the URDF sets none).
+    #[getter]
+    fn joint_limits<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        let values: Vec<f64> = self
+            .robot
+            .joints()
+            .iter()
+            .flat_map(|j| {
+                [
+                    j.limits.lower,
+                    j.limits.upper,
+                    j.limits.effort,
+                    j.limits.velocity,
+                ]
+            })
+            .collect();
+        conv::batch_vectors_out(py, self.robot.ndof(), 4, values)
+    }
+
+    /// The frame names: every URDF link, root first.
+    #[getter]
+    fn frame_names(&self) -> Vec<String> {
+        self.robot.links().iter().map(|l| l.name.clone()).collect()
+    }
+
+    /// Number of uncertain parameters p (length of β).
+    #[getter]
+    fn nparams(&self) -> usize {
+        self.selection.nominal.len()
+    }
+
+    /// Names of the entries of β, e.g. ``"forearm_link.m"``, ``"payload@tool0.m"``.
+    #[getter]
+    fn parameter_names(&self) -> Vec<String> {
+        self.selection.names.clone()
+    }
+
+    /// β of the loaded robot (the URDF's values; 0 for payloads), shape (p,).
+    #[getter]
+    fn parameters<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        conv::vector_out(py, &self.selection.nominal)
+    }
+
+    /// M(q), shape (n, n), symmetric positive definite.
+    fn mass_matrix<'py>(
+        &mut self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        let q = self.read(py, "q", q)?;
+        mass_matrix_into(self.robot.model(), &mut self.ws, &q, &mut self.matrix).or_raise(py)?;
+        Ok(conv::matrix_out(py, &self.matrix))
+    }
+
+    /// C(q, q̇), shape (n, n), with Ṁ − 2C skew-symmetric (Christoffel-consistent).
+    fn coriolis_matrix<'py>(
+        &mut self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        qd: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        let (q, qd) = (self.read(py, "q", q)?, self.read(py, "qd", qd)?);
+        coriolis_matrix_into(self.robot.model(), &mut self.ws, &q, &qd, &mut self.matrix)
+            .or_raise(py)?;
+        Ok(conv::matrix_out(py, &self.matrix))
+    }
+
+    /// G(q), shape (n,).
+    fn gravity<'py>(
+        &mut self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let q = self.read(py, "q", q)?;
+        let mut g = vec![0.0; q.len()];
+        gravity_into(self.robot.model(), &mut self.ws, &q, &mut g).or_raise(py)?;
+        Ok(conv::vector_out(py, &g))
+    }
+
+    /// τ = M q̈ + C q̇ + G (RNEA), shape (n,).
+    fn inverse_dynamics<'py>(
+        &mut self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        qd: &Bound<'py, PyAny>,
+        qdd: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let (q, qd) = (self.read(py, "q", q)?, self.read(py, "qd", qd)?);
+        let qdd = self.read(py, "qdd", qdd)?;
+        let mut tau = vec![0.0; q.len()];
+        rnea_into(self.robot.model(), &mut self.ws, &q, &qd, &qdd, &mut tau).or_raise(py)?;
+        Ok(conv::vector_out(py, &tau))
+    }
+
+    /// q̈ = M⁻¹(τ − C q̇ − G), shape (n,).
+    ///
+    /// :raises NotPositiveDefiniteError: when M(q) is singular.
+    fn forward_dynamics<'py>(
+        &mut self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        qd: &Bound<'py, PyAny>,
+        tau: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let (q, qd) = (self.read(py, "q", q)?, self.read(py, "qd", qd)?);
+        let tau = self.read(py, "tau", tau)?;
+        let mut qdd = vec![0.0; q.len()];
+        forward_dynamics_into(self.robot.model(), &mut self.ws, &q, &qd, &tau, &mut qdd)
+            .or_raise(py)?;
+        Ok(conv::vector_out(py, &qdd))
+    }
+
+    /// The frame's orientation R (3, 3; frame axes as columns, world coordinates) and origin
+    /// p (3,; m, world) at q.
+    ///
+    /// :raises InvalidParameterError: for an unknown frame.
+    fn frame_placement<'py>(
+        &mut self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        frame: &str,
+    ) -> PyResult<(Bound<'py, PyArray2<f64>>, Bound<'py, PyArray1<f64>>)> {
+        let q = self.read(py, "q", q)?;
+        let (r, p) = self
+            .robot
+            .frame_placement(&mut self.ws, &q, frame)
+            .or_raise(py)?;
+        Ok((conv::matrix_out(py, &r), conv::vector_out(py, p.as_slice())))
+    }
+
+    /// The frame origin's world position p (3,; m) at q.
+    ///
+    /// :raises InvalidParameterError: for an unknown frame.
+    fn frame_position<'py>(
+        &mut self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        frame: &str,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let q = self.read(py, "q", q)?;
+        let (_, p) = self
+            .robot
+            .frame_placement(&mut self.ws, &q, frame)
+            .or_raise(py)?;
+        Ok(conv::vector_out(py, p.as_slice()))
+    }
+
+    /// The frame Jacobian, shape (6, n), world coordinates at the frame origin: rows 0–2 the
+    /// angular velocity ω, rows 3–5 the origin's velocity ṗ, (ω; ṗ) = J q̇ (Pinocchio's
+    /// LOCAL_WORLD_ALIGNED Jacobian with its row blocks swapped).
+    ///
+    /// :raises InvalidParameterError: for an unknown frame.
+    fn frame_jacobian<'py>(
+        &mut self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        frame: &str,
+    ) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        let q = self.read(py, "q", q)?;
+        let mut jac = DMatrix::zeros(6, self.robot.ndof());
+        self.robot
+            .frame_jacobian_into(&mut self.ws, &q, frame, &mut jac)
+            .or_raise(py)?;
+        Ok(conv::matrix_out(py, &jac))
+    }
+
+    /// The Slotine–Li regressor of the chosen parameters: (Y, f0) with Y shape (n, p) and f0
+    /// shape (n,) such that M q̈_r + C(q, q̇) q̇_r + G = Y β + f0 (paper eq. (3)).
+    fn regressor<'py>(
+        &mut self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        qd: &Bound<'py, PyAny>,
+        qdr: &Bound<'py, PyAny>,
+        qddr: &Bound<'py, PyAny>,
+    ) -> PyResult<(Bound<'py, PyArray2<f64>>, Bound<'py, PyArray1<f64>>)> {
+        let (q, qd) = (self.read(py, "q", q)?, self.read(py, "qd", qd)?);
+        let (qdr, qddr) = (self.read(py, "qdr", qdr)?, self.read(py, "qddr", qddr)?);
+        let n = self.robot.ndof();
+        let mut y = DMatrix::zeros(n, self.selection.grouping.nparams());
+        let mut f0 = DVector::zeros(n);
+        grouped_regressor_into(
+            self.robot.model(),
+            &mut self.ws,
+            &self.selection.grouping,
+            &q,
+            &qd,
+            &qdr,
+            &qddr,
+            &mut y,
+            &mut f0,
+        )
+        .or_raise(py)?;
+        Ok((
+            conv::matrix_out(py, &y),
+            conv::vector_out(py, f0.as_slice()),
+        ))
+    }
+
+    /// M(q) for each row: shape (N, n, n).
+    fn mass_matrix_batch<'py>(
+        &mut self,
+        py: Python<'py>,
+        qs: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyArray3<f64>>> {
+        let qs = self.read_rows(py, "qs", qs)?;
+        let (rows, n) = (qs.rows(), self.robot.ndof());
+        let (model, ws, q) = (self.robot.model(), &mut self.ws, qs.as_slice());
+        let mut out = vec![0.0; rows * n * n];
+        py.detach(|| algorithms::mass_matrix_batch(model, ws, q, &mut out))
+            .or_raise(py)?;
+        conv::batch_matrices_out(py, (rows, n, n), out)
+    }
+
+    /// C(q, q̇) for each row: shape (N, n, n).
+    fn coriolis_matrix_batch<'py>(
+        &mut self,
+        py: Python<'py>,
+        qs: &Bound<'py, PyAny>,
+        qds: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyArray3<f64>>> {
+        let (qs, qds) = (
+            self.read_rows(py, "qs", qs)?,
+            self.read_rows(py, "qds", qds)?,
+        );
+        let rows = self.same_rows(py, &[("qs", &qs), ("qds", &qds)])?;
+        let n = self.robot.ndof();
+        let (model, ws) = (self.robot.model(), &mut self.ws);
+        let (q, qd) = (qs.as_slice(), qds.as_slice());
+        let mut out = vec![0.0; rows * n * n];
+        py.detach(|| algorithms::coriolis_matrix_batch(model, ws, q, qd, &mut out))
+            .or_raise(py)?;
+        conv::batch_matrices_out(py, (rows, n, n), out)
+    }
+
+    /// G(q) for each row: shape (N, n).
+    fn gravity_batch<'py>(
+        &mut self,
+        py: Python<'py>,
+        qs: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        let qs = self.read_rows(py, "qs", qs)?;
+        let (rows, n) = (qs.rows(), self.robot.ndof());
+        let (model, ws, q) = (self.robot.model(), &mut self.ws, qs.as_slice());
+        let mut out = vec![0.0; rows * n];
+        py.detach(|| algorithms::gravity_batch(model, ws, q, &mut out))
+            .or_raise(py)?;
+        conv::batch_vectors_out(py, rows, n, out)
+    }
+
+    /// τ = M q̈ + C q̇ + G for each row: shape (N, n).
+    fn inverse_dynamics_batch<'py>(
+        &mut self,
+        py: Python<'py>,
+        qs: &Bound<'py, PyAny>,
+        qds: &Bound<'py, PyAny>,
+        qdds: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        let (qs, qds) = (
+            self.read_rows(py, "qs", qs)?,
+            self.read_rows(py, "qds", qds)?,
+        );
+        let qdds = self.read_rows(py, "qdds", qdds)?;
+        let rows = self.same_rows(py, &[("qs", &qs), ("qds", &qds), ("qdds", &qdds)])?;
+        let n = self.robot.ndof();
+        let (model, ws) = (self.robot.model(), &mut self.ws);
+        let (q, qd, qdd) = (qs.as_slice(), qds.as_slice(), qdds.as_slice());
+        let mut out = vec![0.0; rows * n];
+        py.detach(|| algorithms::inverse_dynamics_batch(model, ws, q, qd, qdd, &mut out))
+            .or_raise(py)?;
+        conv::batch_vectors_out(py, rows, n, out)
+    }
+
+    /// q̈ = M⁻¹(τ − C q̇ − G) for each row: shape (N, n).
+    fn forward_dynamics_batch<'py>(
+        &mut self,
+        py: Python<'py>,
+        qs: &Bound<'py, PyAny>,
+        qds: &Bound<'py, PyAny>,
+        taus: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        let (qs, qds) = (
+            self.read_rows(py, "qs", qs)?,
+            self.read_rows(py, "qds", qds)?,
+        );
+        let taus = self.read_rows(py, "taus", taus)?;
+        let rows = self.same_rows(py, &[("qs", &qs), ("qds", &qds), ("taus", &taus)])?;
+        let n = self.robot.ndof();
+        let (model, ws) = (self.robot.model(), &mut self.ws);
+        let (q, qd, tau) = (qs.as_slice(), qds.as_slice(), taus.as_slice());
+        let mut out = vec![0.0; rows * n];
+        py.detach(|| algorithms::forward_dynamics_batch(model, ws, q, qd, tau, &mut out))
+            .or_raise(py)?;
+        conv::batch_vectors_out(py, rows, n, out)
+    }
+
+    /// (Y, f0) for each row: shapes (N, n, p) and (N, n).
+    fn regressor_batch<'py>(
+        &mut self,
+        py: Python<'py>,
+        qs: &Bound<'py, PyAny>,
+        qds: &Bound<'py, PyAny>,
+        qdrs: &Bound<'py, PyAny>,
+        qddrs: &Bound<'py, PyAny>,
+    ) -> PyResult<(Bound<'py, PyArray3<f64>>, Bound<'py, PyArray2<f64>>)> {
+        let (qs, qds) = (
+            self.read_rows(py, "qs", qs)?,
+            self.read_rows(py, "qds", qds)?,
+        );
+        let (qdrs, qddrs) = (
+            self.read_rows(py, "qdrs", qdrs)?,
+            self.read_rows(py, "qddrs", qddrs)?,
+        );
+        let rows = self.same_rows(
+            py,
+            &[
+                ("qs", &qs),
+                ("qds", &qds),
+                ("qdrs", &qdrs),
+                ("qddrs", &qddrs),
+            ],
+        )?;
+        let (n, p) = (self.robot.ndof(), self.selection.grouping.nparams());
+        let (model, ws, grouping) = (self.robot.model(), &mut self.ws, &self.selection.grouping);
+        let (q, qd, qdr, qddr) = (
+            qs.as_slice(),
+            qds.as_slice(),
+            qdrs.as_slice(),
+            qddrs.as_slice(),
+        );
+        let mut y = vec![0.0; rows * n * p];
+        let mut f0 = vec![0.0; rows * n];
+        py.detach(|| {
+            algorithms::regressor_batch(model, ws, grouping, q, qd, qdr, qddr, &mut y, &mut f0)
+        })
+        .or_raise(py)?;
+        Ok((
+            conv::batch_matrices_out(py, (rows, n, p), y)?,
+            conv::batch_vectors_out(py, rows, n, f0)?,
+        ))
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "Robot(name={:?}, ndof={}, base={:?}, nparams={})",
+            self.robot.name(),
+            self.robot.ndof(),
+            self.base(),
+            self.selection.nominal.len()
+        )
+    }
+}
