@@ -4,10 +4,11 @@
 
 use arc_core::Workspace;
 use arc_core::algorithms::{
-    self, coriolis_matrix_into, forward_dynamics_into, gravity_into, grouped_regressor_into,
-    mass_matrix_into, rnea_into,
+    self, coriolis_matrix_into, forward_dynamics_into, gravity_into, mass_matrix_into, rnea_into,
 };
-use arc_core::urdf::{BaseKind, JointType, ParameterSelection, Robot, UncertainParameter};
+use arc_core::urdf::{
+    BaseKind, JointType, ParameterSelection, Robot, SelectedRegressor, UncertainParameter,
+};
 use nalgebra::{DMatrix, DVector, Vector3};
 use numpy::{PyArray1, PyArray2, PyArray3};
 use pyo3::prelude::*;
@@ -73,6 +74,7 @@ fn read_choice(py: Python<'_>, item: &Bound<'_, PyAny>) -> PyResult<UncertainPar
 pub struct PyRobot {
     robot: Robot,
     selection: ParameterSelection,
+    regressor: SelectedRegressor,
     ws: Workspace,
     matrix: DMatrix<f64>,
 }
@@ -86,6 +88,7 @@ impl PyRobot {
         let selection = robot.select_parameters(choices).or_raise(py)?;
         let n = robot.ndof();
         Ok(Self {
+            regressor: SelectedRegressor::new(robot.model(), &selection),
             ws: Workspace::new(robot.model()),
             matrix: DMatrix::zeros(n, n),
             robot,
@@ -400,20 +403,20 @@ impl PyRobot {
         let (q, qd) = (self.read(py, "q", q)?, self.read(py, "qd", qd)?);
         let (qdr, qddr) = (self.read(py, "qdr", qdr)?, self.read(py, "qddr", qddr)?);
         let n = self.robot.ndof();
-        let mut y = DMatrix::zeros(n, self.selection.grouping.nparams());
+        let mut y = DMatrix::zeros(n, self.regressor.nparams());
         let mut f0 = DVector::zeros(n);
-        grouped_regressor_into(
-            self.robot.model(),
-            &mut self.ws,
-            &self.selection.grouping,
-            &q,
-            &qd,
-            &qdr,
-            &qddr,
-            &mut y,
-            &mut f0,
-        )
-        .or_raise(py)?;
+        self.regressor
+            .regressor_into(
+                self.robot.model(),
+                &mut self.ws,
+                &q,
+                &qd,
+                &qdr,
+                &qddr,
+                &mut y,
+                &mut f0,
+            )
+            .or_raise(py)?;
         Ok((
             conv::matrix_out(py, &y),
             conv::vector_out(py, f0.as_slice()),
@@ -543,8 +546,8 @@ impl PyRobot {
                 ("qddrs", &qddrs),
             ],
         )?;
-        let (n, p) = (self.robot.ndof(), self.selection.grouping.nparams());
-        let (model, ws, grouping) = (self.robot.model(), &mut self.ws, &self.selection.grouping);
+        let (n, p) = (self.robot.ndof(), self.regressor.nparams());
+        let (model, ws, regressor) = (self.robot.model(), &mut self.ws, &mut self.regressor);
         let (q, qd, qdr, qddr) = (
             qs.as_slice(),
             qds.as_slice(),
@@ -553,10 +556,8 @@ impl PyRobot {
         );
         let mut y = vec![0.0; rows * n * p];
         let mut f0 = vec![0.0; rows * n];
-        py.detach(|| {
-            algorithms::regressor_batch(model, ws, grouping, q, qd, qdr, qddr, &mut y, &mut f0)
-        })
-        .or_raise(py)?;
+        py.detach(|| regressor.regressor_batch(model, ws, q, qd, qdr, qddr, &mut y, &mut f0))
+            .or_raise(py)?;
         Ok((
             conv::batch_matrices_out(py, (rows, n, p), y)?,
             conv::batch_vectors_out(py, rows, n, f0)?,

@@ -1,13 +1,14 @@
 //! The biped's own URDF (`to_urdf`) loaded back by arc-core's URDF import gives the same
 //! dynamics as the biped model to 1e-12: M, C, G, RNEA, the full Slotine–Li regressor (every
-//! link's ten parameters) and the swing-foot frame, for both stance sides at random states.
+//! link's ten parameters) and the swing-foot frame, for both stance sides at random states; and
+//! the regressor through Y_π P ([`SelectedRegressor`]) equals the grouped one.
 
 use arc_core::Workspace;
 use arc_core::algorithms::{
     coriolis_matrix_into, full_regressor_into, gravity_into, grouped_regressor_into,
     mass_matrix_into, rnea_into,
 };
-use arc_core::urdf::{BaseKind, Robot, UncertainParameter};
+use arc_core::urdf::{BaseKind, Robot, SelectedRegressor, UncertainParameter};
 use biped_dyn::{Biped, BipedParams, NDOF, Side, to_urdf};
 use nalgebra::{DMatrix, DVector};
 use rand::{Rng, SeedableRng};
@@ -42,6 +43,18 @@ fn the_biped_urdf_loads_back_into_the_same_dynamics() {
             .map(|name| UncertainParameter::Link(name.clone()))
             .collect();
         let selection = robot.select_parameters(&choices).expect("every link");
+        // a mixed choice (payload, a link's mass, a whole link) with π₀ ≠ 0, for Y_π P = Y
+        let mixed = robot
+            .select_parameters(&[
+                UncertainParameter::Payload {
+                    frame: "swing_foot".into(),
+                    offset: nalgebra::Vector3::new(0.01, 0.02, -0.03),
+                },
+                UncertainParameter::LinkMass(model.names()[8].clone()),
+                UncertainParameter::Link(model.names()[4].clone()),
+            ])
+            .expect("mixed choice");
+        let mut selected = SelectedRegressor::new(model, &mixed);
         for _ in 0..5 {
             let (q, qd) = (random_state(&mut rng), random_state(&mut rng));
             let (qdr, qddr) = (random_state(&mut rng), random_state(&mut rng));
@@ -86,6 +99,26 @@ fn the_biped_urdf_loads_back_into_the_same_dynamics() {
                 f0.iter().all(|v| *v == 0.0),
                 "every link is uncertain: f0 = 0"
             );
+            let p = mixed.grouping.nparams();
+            let (mut y_g, mut y_s) = (DMatrix::zeros(NDOF, p), DMatrix::zeros(NDOF, p));
+            let mut f0_s = DVector::zeros(NDOF);
+            grouped_regressor_into(
+                model,
+                &mut ws,
+                &mixed.grouping,
+                &q,
+                &qd,
+                &qdr,
+                &qddr,
+                &mut y_g,
+                &mut f0,
+            )
+            .unwrap();
+            selected
+                .regressor_into(model, &mut ws, &q, &qd, &qdr, &qddr, &mut y_s, &mut f0_s)
+                .unwrap();
+            assert_close("Y_π P", y_s.as_slice(), y_g.as_slice());
+            assert_close("Y_π π₀", f0_s.as_slice(), f0.as_slice());
             let (_, foot) = robot.frame_placement(&mut ws, &q, "swing_foot").unwrap();
             let foot_ref = biped.swing_foot_position(&q).unwrap();
             assert_close("swing foot", foot.as_slice(), foot_ref.as_slice());

@@ -1,14 +1,14 @@
 //! The dynamics of N states in one call, one workspace reused across rows: inputs and outputs
 //! are row-major (row r of an (N, n) input is state r; an (N, a, b) output holds row r's a × b
 //! matrix in C order). Sequential; the caller may run it with the interpreter lock released.
+//! The regressor's batch is [`crate::urdf::SelectedRegressor::regressor_batch`].
 
-use nalgebra::{DMatrix, DVector};
+use nalgebra::DMatrix;
 
 use super::{
-    coriolis_matrix_into, forward_dynamics_into, gravity_into, grouped_regressor_into,
-    mass_matrix_into, rnea_into,
+    coriolis_matrix_into, forward_dynamics_into, gravity_into, mass_matrix_into, rnea_into,
 };
-use crate::{DynamicsError, Model, ParameterGrouping, Workspace};
+use crate::{DynamicsError, Model, Workspace};
 
 /// Checks that every input holds `rows` rows of `n` and the output `rows · per_row` values.
 fn check_rows(
@@ -156,51 +156,6 @@ pub fn forward_dynamics_batch(
         .zip(out.chunks_exact_mut(n))
     {
         forward_dynamics_into(model, ws, qi, qdi, ti, o)?;
-    }
-    Ok(())
-}
-
-/// Y (N × n × p) and f0 (N × n) of `grouping` for each row of (q, q̇, q̇_r, q̈_r).
-///
-/// # Errors
-/// Bad shapes or non-finite inputs.
-#[allow(
-    clippy::too_many_arguments,
-    reason = "the four state batches of the Slotine–Li regressor and two outputs"
-)]
-pub fn regressor_batch(
-    model: &Model,
-    ws: &mut Workspace,
-    grouping: &ParameterGrouping,
-    q: &[f64],
-    qd: &[f64],
-    qd_r: &[f64],
-    qdd_r: &[f64],
-    y_out: &mut [f64],
-    f0_out: &mut [f64],
-) -> Result<(), DynamicsError> {
-    let n = model.ndof();
-    let p = grouping.nparams();
-    let inputs = [("q", q), ("qd", qd), ("qd_r", qd_r), ("qdd_r", qdd_r)];
-    let rows = check_rows(n, &inputs, f0_out.len(), n)?;
-    check_rows(n, &inputs, y_out.len(), n * p)?;
-    let mut y = DMatrix::zeros(n, p);
-    let mut f0 = DVector::zeros(n);
-    for r in 0..rows {
-        let s = r * n..(r + 1) * n;
-        grouped_regressor_into(
-            model,
-            ws,
-            grouping,
-            &q[s.clone()],
-            &qd[s.clone()],
-            &qd_r[s.clone()],
-            &qdd_r[s.clone()],
-            &mut y,
-            &mut f0,
-        )?;
-        write_row_major(&y, &mut y_out[r * n * p..(r + 1) * n * p]);
-        f0_out[s].copy_from_slice(f0.as_slice());
     }
     Ok(())
 }

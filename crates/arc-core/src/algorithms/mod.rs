@@ -20,7 +20,7 @@ mod world;
 
 pub use batch::{
     coriolis_matrix_batch, forward_dynamics_batch, gravity_batch, inverse_dynamics_batch,
-    mass_matrix_batch, regressor_batch,
+    mass_matrix_batch,
 };
 pub use coriolis::coriolis_matrix_into;
 pub use energy::{kinetic_energy, potential_energy};
