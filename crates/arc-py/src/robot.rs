@@ -16,6 +16,12 @@ use pyo3::prelude::*;
 use crate::conv::{self, Batch};
 use crate::errors::{ErrorKind, OrRaise, new_err};
 
+/// A matrix and a vector returned together: (R, p) of a frame or (Y, f0) of the regressor.
+type MatrixAndVector<'py> = (Bound<'py, PyArray2<f64>>, Bound<'py, PyArray1<f64>>);
+
+/// The batched regressor's (Y (N, n, p), f0 (N, n)).
+type BatchedRegressor<'py> = (Bound<'py, PyArray3<f64>>, Bound<'py, PyArray2<f64>>);
+
 /// One entry of ``uncertain``: ``("link", name)``, ``("mass", name)``, ``("payload", frame)`` or
 /// ``("payload", frame, (x, y, z))``.
 fn read_choice(py: Python<'_>, item: &Bound<'_, PyAny>) -> PyResult<UncertainParameter> {
@@ -345,7 +351,7 @@ impl PyRobot {
         py: Python<'py>,
         q: &Bound<'py, PyAny>,
         frame: &str,
-    ) -> PyResult<(Bound<'py, PyArray2<f64>>, Bound<'py, PyArray1<f64>>)> {
+    ) -> PyResult<MatrixAndVector<'py>> {
         let q = self.read(py, "q", q)?;
         let (r, p) = self
             .robot
@@ -399,7 +405,7 @@ impl PyRobot {
         qd: &Bound<'py, PyAny>,
         qdr: &Bound<'py, PyAny>,
         qddr: &Bound<'py, PyAny>,
-    ) -> PyResult<(Bound<'py, PyArray2<f64>>, Bound<'py, PyArray1<f64>>)> {
+    ) -> PyResult<MatrixAndVector<'py>> {
         let (q, qd) = (self.read(py, "q", q)?, self.read(py, "qd", qd)?);
         let (qdr, qddr) = (self.read(py, "qdr", qdr)?, self.read(py, "qddr", qddr)?);
         let n = self.robot.ndof();
@@ -528,7 +534,7 @@ impl PyRobot {
         qds: &Bound<'py, PyAny>,
         qdrs: &Bound<'py, PyAny>,
         qddrs: &Bound<'py, PyAny>,
-    ) -> PyResult<(Bound<'py, PyArray3<f64>>, Bound<'py, PyArray2<f64>>)> {
+    ) -> PyResult<BatchedRegressor<'py>> {
         let (qs, qds) = (
             self.read_rows(py, "qs", qs)?,
             self.read_rows(py, "qds", qds)?,

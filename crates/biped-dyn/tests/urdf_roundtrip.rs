@@ -32,7 +32,7 @@ fn the_biped_urdf_loads_back_into_the_same_dynamics() {
     let mut rng = ChaCha8Rng::seed_from_u64(14);
     for side in [Side::Left, Side::Right] {
         let params = BipedParams::paper();
-        let mut biped = Biped::new(params.clone(), side).expect("paper biped");
+        let mut biped = Biped::new(params, side).expect("paper biped");
         let robot = Robot::from_urdf_str(&to_urdf(&params, side), BaseKind::Fixed).expect("urdf");
         assert_eq!(robot.ndof(), NDOF);
         let model = robot.model();

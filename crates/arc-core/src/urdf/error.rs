@@ -146,7 +146,7 @@ pub enum UrdfError {
         what: &'static str,
         /// The name.
         name: String,
-        /// Where the second one is declared.
+        /// Where the first one is declared.
         at: At,
     },
     /// A negative mass, or a zero mass with a non-zero inertia tensor.
