@@ -10,7 +10,7 @@ regressor, its ``computeJointTorqueRegressor`` (τ = Y π at q̈) is the nearest
 timed alternately over several rounds; medians and the ratio arcbiped / Pinocchio (< 1:
 arcbiped is faster) are printed. Run from the repository root::
 
-    python -m bench.urdf_vs_pinocchio [--rounds 5] [--repeats 5000]
+    python -m bench.urdf_vs_pinocchio [--rounds 5] [--repeats 5000] [--rows 100]
 
 Results are printed, not stored; the machine may be shared, so only medians and ratios mean
 anything.
@@ -99,7 +99,8 @@ def pairs(label: str, seed: int) -> list[Pair]:
 
 
 def batch_ns(fn: Callable[[], object], rows: int, rounds: int) -> float:
-    """Median over rounds of the per-state time of one batched call on ``rows`` states."""
+    """Median over ``rounds`` samples of the per-state time of one batched call on ``rows``
+    states (short batches, so that a shared machine's preemption hits few samples)."""
     fn()
     samples = []
     for _ in range(rounds):
@@ -109,21 +110,27 @@ def batch_ns(fn: Callable[[], object], rows: int, rounds: int) -> float:
     return statistics.median(samples)
 
 
-def batches(label: str, rows: int, rounds: int) -> tuple[float, float]:
+def batches(label: str, rows: int, rounds: int) -> tuple[float, float, int]:
+    """Per-state ns of ``inverse_dynamics_batch`` and ``regressor_batch`` (the same body links
+    as the single-call table), and p."""
     relative, base = ROBOTS[label]
-    arc = arcbiped.Robot.from_urdf(str(urdf_path(relative)), base=base)
+    path = urdf_path(relative)
+    arc = arcbiped.Robot.from_urdf(str(path), base=base)
+    xml = path.read_text()
+    ref = PinRobot(with_floating_chain(xml) if base == "floating" else xml, arc.joint_names)
+    arc = arc.with_uncertain([("link", name) for name in body_links(ref, arc)])
     rng = np.random.default_rng(1)
     qs, qds, qdrs, qddrs = (rng.uniform(-1.0, 1.0, (rows, arc.ndof)) for _ in range(4))
     rnea = batch_ns(lambda: arc.inverse_dynamics_batch(qs, qds, qddrs), rows, rounds)
     reg = batch_ns(lambda: arc.regressor_batch(qs, qds, qdrs, qddrs), rows, rounds)
-    return rnea, reg
+    return rnea, reg, arc.nparams
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--rounds", type=int, default=5)
     parser.add_argument("--repeats", type=int, default=5_000)
-    parser.add_argument("--rows", type=int, default=5_000)
+    parser.add_argument("--rows", type=int, default=100)
     args = parser.parse_args()
     print(f"arcbiped {arcbiped.__version__}, pinocchio {pin.__version__}, numpy {np.__version__}")
     print(f"median per-call wall time over {args.rounds} alternating rounds\n")
@@ -137,12 +144,10 @@ def main() -> None:
                 their_ns.append(time_call(theirs, their_fn, repeats=args.repeats).median_ns)
             a, b = statistics.median(our_ns), statistics.median(their_ns)
             print(f"| {label} | {ours} | {a:.0f} | {theirs} | {b:.0f} | {a / b:.2f} |")
-    print(f"\nbatched forms, {args.rows} states, ns per state (GIL released, one core):")
+    print(f"\nbatched forms, {args.rows} states per call, median ns per state (GIL released):")
     for label in ROBOTS:
-        rnea, reg = batches(label, args.rows, args.rounds)
-        print(
-            f"  {label}: inverse_dynamics_batch {rnea:.0f}, regressor_batch (every link) {reg:.0f}"
-        )
+        rnea, reg, p = batches(label, args.rows, 20 * args.rounds)
+        print(f"  {label}: inverse_dynamics_batch {rnea:.0f}, regressor_batch (p={p}) {reg:.0f}")
 
 
 if __name__ == "__main__":
