@@ -12,7 +12,7 @@ fn eigenvalue_bounds_of_a_known_matrix() {
     let rot = DMatrix::from_row_slice(3, 3, &[c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0]);
     let m =
         &rot * DMatrix::from_diagonal(&DVector::from_row_slice(&[1.0, 2.0, 5.0])) * rot.transpose();
-    let (lo, hi) = symmetric_eigen_range(&m);
+    let (lo, hi) = symmetric_eigen_range("M", &m).unwrap();
     assert!((lo - 1.0).abs() < 1e-12 && (hi - 5.0).abs() < 1e-12);
 }
 

@@ -25,7 +25,8 @@ fn residual_small_on_random_hurwitz_matrices() {
     for n in [1, 2, 3, 5, 8, 12, 18] {
         for _ in 0..3 {
             let mut a = DMatrix::from_fn(n, n, |_, _| rng.random_range(-1.0..1.0));
-            let shift = arc_core::stability::spectral_abscissa(&a) + rng.random_range(0.1..2.0);
+            let shift =
+                arc_core::stability::spectral_abscissa(&a).unwrap() + rng.random_range(0.1..2.0);
             for i in 0..n {
                 a[(i, i)] -= shift;
             }
@@ -36,7 +37,7 @@ fn residual_small_on_random_hurwitz_matrices() {
             assert!(r <= 1e-10, "n = {n}: residual {r:e}");
             assert!(s.residual <= 1e-10);
             assert_eq!(s.p, s.p.transpose());
-            let (lo, hi) = symmetric_eigen_range(&s.p);
+            let (lo, hi) = symmetric_eigen_range("P", &s.p).unwrap();
             assert!(lo > 0.0 && (lo - s.eig_min).abs() <= 1e-12 * hi);
         }
     }

@@ -126,10 +126,13 @@ pub(crate) fn check_spd(
         }
     }
     if m.clone().cholesky().is_none() {
-        let lmin = m.clone().symmetric_eigenvalues().min();
+        let smallest = match crate::stability::symmetric_eigen_range(what, m) {
+            Ok((lmin, _)) => format!("smallest eigenvalue {lmin:e}"),
+            Err(e) => format!("smallest eigenvalue not computed: {e}"),
+        };
         return Err(ControlError::gain(
             what,
-            format!("not positive definite (Cholesky failed; smallest eigenvalue {lmin:e})"),
+            format!("not positive definite (Cholesky failed; {smallest})"),
         ));
     }
     Ok(())

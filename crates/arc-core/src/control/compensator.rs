@@ -1,11 +1,11 @@
-//! The dynamic compensator of the ARC law (MODEL.md §4.1; its equation is missing from the
-//! paper text, MODEL.md §6.3 erratum 16, and is reconstructed from the z-dynamics):
+//! The dynamic compensator of the ARC law (docs/model.md §4.1; its equation is missing from
+//! the paper text, docs/model.md §6.3 erratum 16, and is reconstructed from the z-dynamics):
 //!
-//! ẋ_c = A_c x_c + B_c e,  y_c = C_c x_c + D_c e,
-//! q̇_r = q̇_d − y_c,  q̈_r = q̈_d − C_c (A_c x_c + B_c e) − D_c ė,
-//! ξ = ė + y_c = q̇ − q̇_r,
+//! ẋ_c = A_c x_c + B_c e,  y_c = C_c x_c + D_c e,  ẏ_c = C_c ẋ_c + D_c ė,
 //!
-//! with e = q − q_d. The error system z = [x_c; e] obeys ż = A_z z + B_z ξ with
+//! with e = q − q_d. From y_c and ẏ_c, [`Compensator::evaluate`] also forms the sliding
+//! variable of eq. (9), ξ = ė + y_c = q̇ − q̇_r, with q̇_r = q̇_d − y_c and q̈_r = q̈_d − ẏ_c
+//! (sliding_variable.rs). The error system z = [x_c; e] obeys ż = A_z z + B_z ξ with
 //! A_z = [[A_c, B_c], [−C_c, −D_c]], B_z = [0; I]; condition (C5) asks A_z to be Hurwitz.
 //!
 //! Step-start reset, corrected eq. (13) (MODEL.md §4.1 and §6.3 erratum 1): at t = 0 and at
@@ -16,10 +16,14 @@
 //! The paper's values (MODEL.md §4.2): A_c = 0, B_c = 100 I, C_c = I, D_c = 20 I, so per joint
 //! A_z = [[0, 100], [−1, −20]] with the double eigenvalue −10.
 
-use nalgebra::{Complex, DMatrix, DVector, Dyn, LU};
+use nalgebra::{Complex, DMatrix, DVector, Dyn, LU, SVD, Schur};
 
 use crate::control::ControlError;
 use crate::control::checks::{MIN_RCOND, check_finite_matrix, check_input, check_shape};
+use crate::control::condition_c5::check_condition_c5;
+use crate::control::sliding_variable::SlidingVariable;
+use crate::stability::hurwitz::ITERATIONS_PER_ROW;
+use crate::stability::spectral_abscissa;
 
 /// The linear compensator (A_c, B_c, C_c, D_c), all n × n, with preallocated work buffers so
 /// that [`Compensator::evaluate`] and [`Compensator::reset_state`] never allocate.
@@ -47,13 +51,11 @@ pub struct Compensator {
     xc_dot: DVector<f64>,
     /// y_c = C_c x_c + D_c e (n), output of the last evaluation.
     y_c: DVector<f64>,
-    /// q̇_r = q̇_d − y_c (n), output of the last evaluation.
-    qd_r: DVector<f64>,
-    /// q̈_r = q̈_d − C_c ẋ_c − D_c ė (n), output of the last evaluation.
-    qdd_r: DVector<f64>,
-    /// ξ = ė + y_c (n), output of the last evaluation.
-    xi: DVector<f64>,
-    /// Scratch (n).
+    /// ẏ_c = C_c ẋ_c + D_c ė (n), output of the last evaluation.
+    yc_dot: DVector<f64>,
+    /// ξ, q̇_r, q̈_r of eq. (9) (n each), output of the last evaluation.
+    sliding: SlidingVariable,
+    /// Scratch of the step-start reset (n).
     tmp: DVector<f64>,
 }
 
@@ -63,7 +65,7 @@ impl Compensator {
     /// # Errors
     /// [`ControlError::InvalidGain`] naming the matrix when a shape is not n × n (n from A_c,
     /// n ≥ 1), an entry is not finite, C_c is singular (σ_min/σ_max < 1e-12) or A_z is not
-    /// Hurwitz (largest real part of its eigenvalues ≥ 0).
+    /// Hurwitz (condition C5, checked by a method that always terminates: condition_c5.rs).
     pub fn new(
         a_c: DMatrix<f64>,
         b_c: DMatrix<f64>,
@@ -81,8 +83,14 @@ impl Compensator {
             check_shape(what, m, n, n)?;
             check_finite_matrix(what, m)?;
         }
-        let sv = c_c.clone().singular_values();
-        let (smax, smin) = (sv.max(), sv.min());
+        let limit = ITERATIONS_PER_ROW * n;
+        let Some(svd) = SVD::try_new(c_c.clone(), false, false, f64::EPSILON, limit) else {
+            return Err(ControlError::gain(
+                "C_c",
+                format!("singular value iteration did not converge in {limit} iterations"),
+            ));
+        };
+        let (smax, smin) = (svd.singular_values.max(), svd.singular_values.min());
         if smin <= MIN_RCOND * smax {
             return Err(ControlError::gain(
                 "C_c",
@@ -93,16 +101,7 @@ impl Compensator {
             ));
         }
         let a_z = Self::build_a_z(&a_c, &b_c, &c_c, &d_c);
-        let abscissa = spectral_abscissa(&a_z);
-        if abscissa >= 0.0 || abscissa.is_nan() {
-            return Err(ControlError::gain(
-                "A_z",
-                format!(
-                    "A_z = [[A_c, B_c], [-C_c, -D_c]] is not Hurwitz: largest eigenvalue real \
-                     part {abscissa:e} >= 0 (condition C5)"
-                ),
-            ));
-        }
+        check_condition_c5(&a_c, &b_c, &c_c, &d_c, &a_z)?;
         let c_c_lu = c_c.clone().lu();
         let z = || DVector::zeros(n);
         Ok(Self {
@@ -117,9 +116,8 @@ impl Compensator {
             ed: z(),
             xc_dot: z(),
             y_c: z(),
-            qd_r: z(),
-            qdd_r: z(),
-            xi: z(),
+            yc_dot: z(),
+            sliding: SlidingVariable::new(n),
             tmp: z(),
         })
     }
@@ -190,15 +188,20 @@ impl Compensator {
         Self::build_a_z(&self.a_c, &self.b_c, &self.c_c, &self.d_c)
     }
 
-    /// The 2n eigenvalues of A_z (nalgebra `complex_eigenvalues`, real Schur form).
+    /// The 2n eigenvalues of A_z from its real Schur form, `None` when the Schur iteration
+    /// does not converge within its limit (`crate::stability::hurwitz::ITERATIONS_PER_ROW`
+    /// per row).
     #[must_use]
-    pub fn a_z_eigenvalues(&self) -> DVector<Complex<f64>> {
-        self.a_z().complex_eigenvalues()
+    pub fn a_z_eigenvalues(&self) -> Option<DVector<Complex<f64>>> {
+        let a_z = self.a_z();
+        let limit = ITERATIONS_PER_ROW * a_z.nrows();
+        Schur::try_new(a_z, f64::EPSILON, limit).map(|s| s.complex_eigenvalues())
     }
 
-    /// Largest real part of the eigenvalues of A_z (negative: Hurwitz, condition C5).
+    /// Largest real part of the eigenvalues of A_z (negative: Hurwitz, condition C5), `None`
+    /// when the Schur iteration does not converge within its limit.
     #[must_use]
-    pub fn a_z_spectral_abscissa(&self) -> f64 {
+    pub fn a_z_spectral_abscissa(&self) -> Option<f64> {
         spectral_abscissa(&self.a_z())
     }
 
@@ -233,13 +236,10 @@ impl Compensator {
         self.y_c.gemv(1.0, &self.c_c, &self.x_c, 0.0);
         self.y_c.gemv(1.0, &self.d_c, &self.e, 1.0);
         // ẏ_c = C_c ẋ_c + D_c ė
-        self.tmp.gemv(1.0, &self.c_c, &self.xc_dot, 0.0);
-        self.tmp.gemv(1.0, &self.d_c, &self.ed, 1.0);
-        for i in 0..n {
-            self.qd_r[i] = qd_d[i] - self.y_c[i];
-            self.qdd_r[i] = qdd_d[i] - self.tmp[i];
-            self.xi[i] = self.ed[i] + self.y_c[i];
-        }
+        self.yc_dot.gemv(1.0, &self.c_c, &self.xc_dot, 0.0);
+        self.yc_dot.gemv(1.0, &self.d_c, &self.ed, 1.0);
+        self.sliding
+            .evaluate(ed, qd_d, qdd_d, self.y_c.as_slice(), self.yc_dot.as_slice());
         Ok(())
     }
 
@@ -255,26 +255,32 @@ impl Compensator {
         self.y_c.as_slice()
     }
 
-    /// q̇_r (n) of the last [`Self::evaluate`].
+    /// ẏ_c = C_c ẋ_c + D_c ė (n) of the last [`Self::evaluate`].
+    #[must_use]
+    pub fn yc_dot(&self) -> &[f64] {
+        self.yc_dot.as_slice()
+    }
+
+    /// q̇_r (n) of the last [`Self::evaluate`] (eq. (9), sliding_variable.rs).
     #[must_use]
     pub fn qd_r(&self) -> &[f64] {
-        self.qd_r.as_slice()
+        self.sliding.qd_r()
     }
 
-    /// q̈_r (n) of the last [`Self::evaluate`].
+    /// q̈_r (n) of the last [`Self::evaluate`] (eq. (9), sliding_variable.rs).
     #[must_use]
     pub fn qdd_r(&self) -> &[f64] {
-        self.qdd_r.as_slice()
+        self.sliding.qdd_r()
     }
 
-    /// ξ = ė + y_c (n) of the last [`Self::evaluate`].
+    /// ξ = ė + y_c (n) of the last [`Self::evaluate`] (eq. (9), sliding_variable.rs).
     #[must_use]
     pub fn xi(&self) -> &[f64] {
-        self.xi.as_slice()
+        self.sliding.xi().as_slice()
     }
 
     pub(crate) fn xi_vec(&self) -> &DVector<f64> {
-        &self.xi
+        self.sliding.xi()
     }
 
     /// The step-start reset (corrected eq. (13)): writes into `x_c_out` (n) the x_c that
@@ -311,15 +317,6 @@ impl Compensator {
         x_c_out.copy_from_slice(self.tmp.as_slice());
         Ok(())
     }
-}
-
-/// Largest real part of the eigenvalues of a square matrix (NaN-free input assumed: callers
-/// check finiteness first, `complex_eigenvalues` would not terminate on NaN).
-fn spectral_abscissa(a: &DMatrix<f64>) -> f64 {
-    a.complex_eigenvalues()
-        .iter()
-        .map(|z| z.re)
-        .fold(f64::NEG_INFINITY, f64::max)
 }
 
 #[cfg(test)]
@@ -371,7 +368,7 @@ mod tests {
         let b_c = DMatrix::identity(n, n) * 100.0;
         let d_c = DMatrix::from_fn(n, n, |i, j| if i == j { 20.0 } else { 0.5 });
         let mut c = Compensator::new(a_c, b_c, c_c.clone(), d_c).unwrap();
-        assert!(c.a_z_spectral_abscissa() < 0.0);
+        assert!(c.a_z_spectral_abscissa().unwrap() < 0.0);
         assert!((c.c_c() - DMatrix::identity(n, n)).amax() > 0.05);
         for _ in 0..100 {
             let e: Vec<f64> = (0..n).map(|_| rng.random_range(-1.0..1.0)).collect();
@@ -391,12 +388,63 @@ mod tests {
         assert!(shifted.amax() > 0.0);
         // The numerical eigenvalues of a defective eigenvalue are perturbed by ~sqrt(eps·|A|)
         // ≈ 1e-7; allow 1e-5.
-        let eig = c.a_z_eigenvalues();
+        let eig = c.a_z_eigenvalues().unwrap();
         assert_eq!(eig.len(), 18);
         for z in eig.iter() {
             assert!((z.re + 10.0).abs() < 1e-5 && z.im.abs() < 1e-5, "{z}");
         }
-        assert!(c.a_z_spectral_abscissa() < 0.0);
+        assert!(c.a_z_spectral_abscissa().unwrap() < 0.0);
+    }
+
+    /// B_c = b I with the other paper gains (A_c = 0, C_c = I, D_c = 20 I, n = 9): for
+    /// b = 0.5, 1 and 25 nalgebra's unlimited Schur iteration never returns on A_z. Per joint
+    /// s² + 20 s + b, Hurwitz iff b > 0; b = 0 gives a zero eigenvalue and is rejected.
+    #[test]
+    fn b_c_values_of_the_hang_are_decided_with_the_other_paper_gains() {
+        let n = 9;
+        let eye = DMatrix::<f64>::identity(n, n);
+        for b in [0.0, 0.5, 1.0, 25.0, 100.0] {
+            let built = Compensator::new(DMatrix::zeros(n, n), &eye * b, eye.clone(), &eye * 20.0);
+            if b > 0.0 {
+                built.unwrap_or_else(|e| panic!("b_c = {b}: {e}"));
+            } else {
+                let err = built.unwrap_err();
+                let ControlError::InvalidGain { what, reason } = &err else {
+                    panic!("{err:?}");
+                };
+                assert_eq!(*what, "A_z");
+                assert!(
+                    reason.contains("B_c[0,0]") && reason.contains("determinant"),
+                    "{reason}"
+                );
+            }
+        }
+    }
+
+    /// The general route (no diagonal shortcut) on compensator matrices where the Schur
+    /// iteration does not converge within its limit (found with nalgebra 0.34: n = 5 and 6 at
+    /// b = 0.5, n = 7 at b = 1): the Lyapunov fallback decides, for `is_hurwitz` and for the
+    /// certificate's `solve_lyapunov`.
+    #[test]
+    fn general_route_falls_back_where_the_schur_iteration_stalls() {
+        for (n, b) in [(5, 0.5), (6, 0.5), (7, 1.0)] {
+            let eye = DMatrix::<f64>::identity(n, n);
+            let a_z =
+                Compensator::build_a_z(&DMatrix::zeros(n, n), &(&eye * b), &eye, &(&eye * 20.0));
+            assert!(
+                crate::stability::spectral_abscissa(&a_z).is_none(),
+                "n = {n}, b = {b}: the Schur iteration converged, this case no longer tests \
+                 the fallback"
+            );
+            assert!(crate::stability::is_hurwitz(&a_z), "n = {n}, b = {b}");
+            let q = DMatrix::identity(2 * n, 2 * n);
+            assert!(crate::stability::solve_lyapunov(&a_z, &q).is_ok());
+            // The same matrices with the sign of D_c flipped are not Hurwitz (trace > 0).
+            let bad =
+                Compensator::build_a_z(&DMatrix::zeros(n, n), &(&eye * b), &eye, &(&eye * -20.0));
+            assert!(!crate::stability::is_hurwitz(&bad), "n = {n}, b = {b}");
+            assert!(crate::stability::solve_lyapunov(&bad, &q).is_err());
+        }
     }
 
     #[test]

@@ -8,46 +8,46 @@
 //!
 //! | file | content | reference |
 //! |---|---|---|
-//! | `compensator.rs` | [`Compensator`]: x_c, q̇_r, q̈_r, ξ, A_z, step-start reset | MODEL.md §4.1, eq. (13) corrected |
-//! | `robust_term.rs` | [`RobustTerm`]: u_r of eq. (12), h_s = ‖Y‖_F β_M + h_f | eq. (12), MODEL.md §4.1, §4.3 |
-//! | `projection.rs` | [`SmoothProjection`]: π(β̂) | C3/C4, MODEL.md §4.3 |
-//! | `gains.rs` | [`ArcGains`]: all gains, paper values, validation | MODEL.md §4.2 |
-//! | `adaptive_robust.rs` | [`AdaptiveRobustControl`] (Case 4, ARC) | eq. (18), MODEL.md §4.1 |
-//! | `adaptive.rs` | [`AdaptiveControl`] (Case 2, AC) | MODEL.md §4.4 |
-//! | `robust.rs` | [`RobustControl`] (Case 3, RC) | MODEL.md §4.4 |
-//! | `io_pd.rs` | [`IoPd`] (Case 1, IO-PD) | MODEL.md §4.4 |
+//! | `adaptive_robust.rs` | [`AdaptiveRobustControl`] (Case 4, ARC); the arithmetic of the torque and of the adaptation law | eq. (18), eq. (14)–(15) |
+//! | `shared_law.rs` | the law body ARC, AC and RC share: input checks, state layout, buffers, [`LawDiagnostics`] | docs/model.md §4.1, §4.4 |
+//! | `compensator.rs` | [`Compensator`]: ẋ_c, y_c, ẏ_c, A_z, step-start reset | docs/model.md §4.1, eq. (10), eq. (13) corrected |
+//! | `sliding_variable.rs` | ξ = ė + y_c, q̇_r = q̇_d − y_c, q̈_r = q̈_d − ẏ_c | eq. (9) |
+//! | `condition_c5.rs` | A_z Hurwitz, by a test that always terminates | (C5) of Theorem 1 |
+//! | `robust_term.rs` | [`RobustTerm`]: u_r of eq. (12), h_s = ‖Y‖_F β_M + h_f | eq. (11)–(12), eq. (17), docs/model.md §4.3 |
+//! | `projection.rs` | [`SmoothProjection`]: π(β̂) | C3/C4, docs/model.md §4.3 |
+//! | `gains.rs` | [`ArcGains`]: all gains, paper values, validation | docs/model.md §4.2 |
+//! | `baselines/` | [`IoPd`] (Case 1), [`AdaptiveControl`] (Case 2, AC), [`RobustControl`] (Case 3, RC) | docs/model.md §4.4 |
 //! | `saturation.rs` | [`TorqueSaturation`]: optional torque limits | — |
-//! | `uncertainty/` | plant-side f̃(t, q, q̇) and sensor noise | MODEL.md §4.3 |
+//! | `uncertainty/` | plant-side f̃(t, q, q̇) and sensor noise | docs/model.md §4.3 |
 //!
-//! ARC, AC and RC share one law body (`sliding.rs`), configured with or without adaptation,
-//! projection and robust term.
+//! ARC, AC and RC share one law body (`shared_law.rs`), configured with or without adaptation,
+//! projection and robust term; all three evaluate the eq. (18) and eq. (14)–(15) functions of
+//! `adaptive_robust.rs`.
 //!
 //! [`LinearInParameters`]: crate::LinearInParameters
 
-mod adaptive;
 mod adaptive_robust;
+mod baselines;
 mod checks;
 mod compensator;
+mod condition_c5;
 pub mod controller;
 pub mod error;
 mod gains;
-mod io_pd;
 mod projection;
-mod robust;
 mod robust_term;
 mod saturation;
-mod sliding;
+mod shared_law;
+mod sliding_variable;
 pub mod uncertainty;
 
-pub use adaptive::AdaptiveControl;
 pub use adaptive_robust::AdaptiveRobustControl;
+pub use baselines::{AdaptiveControl, IoPd, RobustControl};
 pub use compensator::Compensator;
 pub use controller::{Controller, ReferenceSample};
 pub use error::ControlError;
 pub use gains::ArcGains;
-pub use io_pd::IoPd;
 pub use projection::{SmoothProjection, smooth_project, smooth_project_derivative};
-pub use robust::RobustControl;
 pub use robust_term::{RobustEvaluation, RobustRegion, RobustTerm};
 pub use saturation::TorqueSaturation;
-pub use sliding::LawDiagnostics;
+pub use shared_law::LawDiagnostics;

@@ -18,7 +18,8 @@
 
 use nalgebra::DMatrix;
 
-use super::lyapunov::{LyapunovSolution, symmetric_eigen_range};
+use super::hurwitz::symmetric_eigen_range;
+use super::lyapunov::LyapunovSolution;
 
 /// k1, k2, k3 of eq. (23).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -114,7 +115,8 @@ pub enum ContinuousRate {
 
 /// λmin(W_μ), W_μ = [[Q, −P B_z], [−B_zᵀ P, μ K_ξ]], B_z = [0; I] (the last `k_xi.nrows()`
 /// coordinates of z are e). Positive means V_z + μV_ξ decreases outside a neighbourhood of zero
-/// set by ε.
+/// set by ε. NaN when an input is not finite or the eigenvalue iteration does not converge
+/// (a NaN rate fails every margin downstream).
 #[must_use]
 pub fn composite_rate(p: &DMatrix<f64>, q: &DMatrix<f64>, k_xi: &DMatrix<f64>, mu: f64) -> f64 {
     let nz = p.nrows();
@@ -126,7 +128,7 @@ pub fn composite_rate(p: &DMatrix<f64>, q: &DMatrix<f64>, k_xi: &DMatrix<f64>, m
     w.view_mut((0, nz), (nz, n)).copy_from(&(-&pb));
     w.view_mut((nz, 0), (n, nz)).copy_from(&(-pb.transpose()));
     w.view_mut((nz, nz), (n, n)).copy_from(&(k_xi * mu));
-    symmetric_eigen_range(&w).0
+    symmetric_eigen_range("W_mu", &w).map_or(f64::NAN, |(lo, _)| lo)
 }
 
 /// Every derived quantity of Theorem 1.

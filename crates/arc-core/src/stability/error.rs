@@ -22,9 +22,13 @@ pub enum StabilityError {
         what: &'static str,
     },
     /// A is not Hurwitz (condition C5 fails).
-    #[error("A is not Hurwitz: largest eigenvalue real part {abscissa:e} >= 0 (condition C5)")]
+    #[error(
+        "A is not Hurwitz: largest eigenvalue real part {abscissa:e} (condition C5; NaN: the \
+         Schur iteration did not converge and the Lyapunov criterion failed)"
+    )]
     NotHurwitz {
-        /// max Re λ(A).
+        /// max Re λ(A) (≥ 0), or NaN when the Schur iteration did not converge within its
+        /// limit and the Lyapunov criterion decided.
         abscissa: f64,
     },
     /// A matrix that must be symmetric is not.

@@ -9,6 +9,7 @@
 use nalgebra::DMatrix;
 
 use super::StabilityError;
+use super::hurwitz::{spectral_abscissa, symmetric_eigen_range};
 
 /// Accepted relative residual ‖AᵀP + PA + Q‖_F / ‖Q‖_F (f64 round-off of an n² × n² LU with
 /// cond ≲ 1e4, with margin).
@@ -30,29 +31,6 @@ pub struct LyapunovSolution {
     pub eig_max: f64,
     /// λmin(Q).
     pub q_eig_min: f64,
-}
-
-/// max Re λ(A).
-#[must_use]
-pub fn spectral_abscissa(a: &DMatrix<f64>) -> f64 {
-    a.complex_eigenvalues()
-        .iter()
-        .map(|z| z.re)
-        .fold(f64::NEG_INFINITY, f64::max)
-}
-
-/// Whether A is square and Hurwitz (every eigenvalue strictly in the left half plane).
-#[must_use]
-pub fn is_hurwitz(a: &DMatrix<f64>) -> bool {
-    a.is_square() && a.iter().all(|v| v.is_finite()) && spectral_abscissa(a) < 0.0
-}
-
-/// (λmin, λmax) of a symmetric matrix (its symmetric part is used).
-#[must_use]
-pub fn symmetric_eigen_range(x: &DMatrix<f64>) -> (f64, f64) {
-    let s = (x + x.transpose()) * 0.5;
-    let ev = s.symmetric_eigenvalues();
-    (ev.min(), ev.max())
 }
 
 fn check_square(what: &'static str, x: &DMatrix<f64>, n: usize) -> Result<(), StabilityError> {
@@ -103,15 +81,17 @@ pub fn solve_lyapunov(
             asymmetry,
         });
     }
-    let (q_min, _) = symmetric_eigen_range(q);
+    let (q_min, _) = symmetric_eigen_range("Q", q)?;
     if q_min <= 0.0 {
         return Err(StabilityError::NotPositiveDefinite {
             what: "Q",
             min_eigenvalue: q_min,
         });
     }
+    // `None`: the Schur iteration hit its limit; then the solve below is the Lyapunov
+    // criterion itself (A Hurwitz ⇔ P > 0), decided after it.
     let abscissa = spectral_abscissa(a);
-    if abscissa >= 0.0 || abscissa.is_nan() {
+    if let Some(abscissa) = abscissa.filter(|x| *x >= 0.0) {
         return Err(StabilityError::NotHurwitz { abscissa });
     }
     let eye = DMatrix::<f64>::identity(n, n);
@@ -137,7 +117,10 @@ pub fn solve_lyapunov(
             reason: format!("relative residual {residual:e} > {RESIDUAL_TOLERANCE:e}"),
         });
     }
-    let (eig_min, eig_max) = symmetric_eigen_range(&p);
+    let (eig_min, eig_max) = symmetric_eigen_range("P", &p)?;
+    if eig_min <= 0.0 && abscissa.is_none() {
+        return Err(StabilityError::NotHurwitz { abscissa: f64::NAN });
+    }
     if eig_min <= 0.0 {
         return Err(StabilityError::NotPositiveDefinite {
             what: "P",

@@ -3,6 +3,7 @@
 //!
 //! | file | content |
 //! |---|---|
+//! | `hurwitz.rs` | [`is_hurwitz`], [`spectral_abscissa`], [`symmetric_eigen_range`]: eigenvalue tests with an iteration limit, Lyapunov-criterion fallback (always terminate) |
 //! | `lyapunov.rs` | [`solve_lyapunov`]: AᵀP + PA = −Q (Kronecker form), Hurwitz and PD checks |
 //! | `bounds.rs` | [`theorem_bounds`]: k1, k2, k3, λ_ξ, k_t1..3, L_Δx, δ_max, b_max, (C5), (C6) |
 //! | `lipschitz.rs` | [`estimate_lipschitz`]: finite-difference Jacobians of any f: ℝᵐ → ℝᵏ over sampled points, per input block, with spread statistics |
@@ -14,6 +15,7 @@
 
 pub mod bounds;
 mod error;
+pub mod hurwitz;
 pub mod lipschitz;
 pub mod lyapunov;
 pub mod search;
@@ -23,10 +25,9 @@ pub use bounds::{
     composite_rate, theorem_bounds,
 };
 pub use error::StabilityError;
+pub use hurwitz::{is_hurwitz, lyapunov_criterion, spectral_abscissa, symmetric_eigen_range};
 pub use lipschitz::{
     LipschitzEstimate, Spread, estimate_lipschitz, jacobian_central, weighted_block_norm,
 };
-pub use lyapunov::{
-    LyapunovSolution, is_hurwitz, solve_lyapunov, spectral_abscissa, symmetric_eigen_range,
-};
+pub use lyapunov::{LyapunovSolution, solve_lyapunov};
 pub use search::{Candidate, SearchResult, SearchSpace, q_matrix, scaled_a, search_q_and_scaling};

@@ -100,7 +100,7 @@ pub fn walking_region_mass_bounds(
     let mut rng = sampling.seed;
     let mut eig = |b: &mut Biped, q: &[f64]| -> Result<(f64, f64), CertificateError> {
         b.mass_matrix_into(q, &mut m)?;
-        Ok(symmetric_eigen_range(&m))
+        symmetric_eigen_range("mass matrix", &m).map_err(CertificateError::Stability)
     };
     let (mut lo, mut hi) = (f64::INFINITY, 0.0_f64);
     let (mut rlo, mut rhi) = (f64::INFINITY, 0.0_f64);

@@ -13,13 +13,13 @@
 //! [`Controller::parameter_estimate`]: crate::control::Controller::parameter_estimate
 
 use crate::LinearInParameters;
-use crate::control::sliding::{LawParts, SlidingLaw, delegate_controller};
+use crate::control::shared_law::{LawParts, SharedLaw, delegate_controller};
 use crate::control::{ArcGains, ControlError};
 
 /// The AC baseline (Case 2).
 #[derive(Clone, Debug)]
 pub struct AdaptiveControl<M> {
-    law: SlidingLaw<M>,
+    law: SharedLaw<M>,
 }
 
 impl<M: LinearInParameters + Send> AdaptiveControl<M> {
@@ -45,7 +45,7 @@ impl<M: LinearInParameters + Send> AdaptiveControl<M> {
             beta_hat0: gains.beta_hat0.clone(),
         };
         Ok(Self {
-            law: SlidingLaw::new(model, parts)?,
+            law: SharedLaw::new(model, parts)?,
         })
     }
 }

@@ -12,13 +12,13 @@
 //! [`Controller::parameter_estimate`]: crate::control::Controller::parameter_estimate
 
 use crate::LinearInParameters;
-use crate::control::sliding::{LawParts, SlidingLaw, delegate_controller};
+use crate::control::shared_law::{LawParts, SharedLaw, delegate_controller};
 use crate::control::{ArcGains, ControlError, RobustTerm};
 
 /// The RC baseline (Case 3).
 #[derive(Clone, Debug)]
 pub struct RobustControl<M> {
-    law: SlidingLaw<M>,
+    law: SharedLaw<M>,
 }
 
 impl<M: LinearInParameters + Send> RobustControl<M> {
@@ -41,7 +41,7 @@ impl<M: LinearInParameters + Send> RobustControl<M> {
             beta_hat0: gains.beta_hat0.clone(),
         };
         Ok(Self {
-            law: SlidingLaw::new(model, parts)?,
+            law: SharedLaw::new(model, parts)?,
         })
     }
 

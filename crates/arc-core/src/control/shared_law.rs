@@ -1,9 +1,8 @@
-//! The one law body shared by the ARC law (Case 4) and the AC (Case 2) and RC (Case 3)
-//! baselines (MODEL.md §4.1, §4.4), with B_u = I:
-//!
-//! u = f0 + Y β̂_used − K_ξ ξ + u_r,   β̂̇ = −Γ Yᵀ ξ,
-//!
-//! where Y, f0 are evaluated at (q, q̇, q̇_r, q̈_r) from the compensator (compensator.rs), and
+//! The law body shared by the ARC law (Case 4) and the AC (Case 2) and RC (Case 3) baselines
+//! (docs/model.md §4.1, §4.4): input checks, state layout, buffers and diagnostics. Its torque
+//! is eq. (18) and its adaptation eq. (14)–(15), both computed by the functions of
+//! adaptive_robust.rs ([`arc_torque`], [`adaptation_rate`]), with Y, f0 evaluated at
+//! (q, q̇, q̇_r, q̈_r) from the compensator (compensator.rs, sliding_variable.rs), and
 //! - ARC: β̂_used = π(β̂) (projection.rs), u_r from eq. (12) (robust_term.rs), β̂ adapted;
 //! - AC: β̂_used = β̂ (no projection), u_r = 0, β̂ adapted;
 //! - RC: β̂_used = β̂(0) frozen, u_r from eq. (12).
@@ -13,6 +12,7 @@
 use nalgebra::{DMatrix, DVector};
 
 use crate::LinearInParameters;
+use crate::control::adaptive_robust::{adaptation_rate, arc_torque};
 use crate::control::checks::{check_input, check_slice};
 use crate::control::{
     Compensator, ControlError, Controller, ReferenceSample, RobustEvaluation, RobustTerm,
@@ -51,7 +51,7 @@ pub struct LawDiagnostics<'a> {
 
 /// The shared law body; configured by the public controller types.
 #[derive(Clone, Debug)]
-pub(crate) struct SlidingLaw<M> {
+pub(crate) struct SharedLaw<M> {
     name: &'static str,
     model: M,
     /// n.
@@ -82,8 +82,8 @@ pub(crate) struct SlidingLaw<M> {
     beta_raw: DVector<f64>,
     /// β̂ used (p).
     beta_used: DVector<f64>,
-    /// Yᵀ ξ (p).
-    yt_xi: DVector<f64>,
+    /// τ = Yᵀ ξ (p), eq. (15).
+    tau: DVector<f64>,
     /// β̂̇ (p).
     beta_dot: DVector<f64>,
     /// u_r (n).
@@ -96,7 +96,7 @@ pub(crate) struct SlidingLaw<M> {
     robust_eval: Option<RobustEvaluation>,
 }
 
-/// Which pieces a [`SlidingLaw`] uses.
+/// Which pieces a [`SharedLaw`] uses.
 pub(crate) struct LawParts {
     pub(crate) name: &'static str,
     pub(crate) comp: Compensator,
@@ -107,7 +107,7 @@ pub(crate) struct LawParts {
     pub(crate) beta_hat0: DVector<f64>,
 }
 
-impl<M: LinearInParameters + Send> SlidingLaw<M> {
+impl<M: LinearInParameters + Send> SharedLaw<M> {
     /// Checks the model's sizes against the parts (already validated individually).
     pub(crate) fn new(model: M, parts: LawParts) -> Result<Self, ControlError> {
         let n = model.ndof();
@@ -178,7 +178,7 @@ impl<M: LinearInParameters + Send> SlidingLaw<M> {
             f0: DVector::zeros(n),
             beta_raw,
             beta_used,
-            yt_xi: DVector::zeros(p),
+            tau: DVector::zeros(p),
             beta_dot: DVector::zeros(p),
             u_r: DVector::zeros(n),
             u: DVector::zeros(n),
@@ -262,7 +262,7 @@ impl<M: LinearInParameters + Send> SlidingLaw<M> {
     }
 }
 
-impl<M: LinearInParameters + Send> Controller for SlidingLaw<M> {
+impl<M: LinearInParameters + Send> Controller for SharedLaw<M> {
     fn name(&self) -> &str {
         self.name
     }
@@ -319,25 +319,27 @@ impl<M: LinearInParameters + Send> Controller for SlidingLaw<M> {
         self.load_estimate(state)?;
         self.y_norm = self.y.norm();
         let xi = self.comp.xi_vec();
-        // u = f0 + Y β̂_used − K_ξ ξ + u_r
-        self.u.copy_from(&self.f0);
-        self.u.gemv(1.0, &self.y, &self.beta_used, 1.0);
-        self.u.gemv(-1.0, &self.k_xi, xi, 1.0);
         self.robust_eval = match &self.robust {
             Some(r) => {
                 let h_s = r.gain(self.y_norm);
-                let ev = r.eval(xi.as_slice(), h_s, self.u_r.as_mut_slice())?;
-                self.u += &self.u_r;
-                Some(ev)
+                Some(r.eval(xi.as_slice(), h_s, self.u_r.as_mut_slice())?)
             }
             None => None,
         };
+        let u_r = self.robust.as_ref().map(|_| &self.u_r);
+        arc_torque(
+            &mut self.u,
+            &self.f0,
+            &self.y,
+            &self.beta_used,
+            &self.k_xi,
+            xi,
+            u_r,
+        );
         u.copy_from_slice(self.u.as_slice());
         state_dot[..n].copy_from_slice(self.comp.xc_dot());
         if let Some(gamma) = &self.gamma {
-            // β̂̇ = −Γ Yᵀ ξ
-            self.yt_xi.gemv_tr(1.0, &self.y, xi, 0.0);
-            self.beta_dot.gemv(-1.0, gamma, &self.yt_xi, 0.0);
+            adaptation_rate(&mut self.tau, &mut self.beta_dot, &self.y, xi, gamma);
             state_dot[n..].copy_from_slice(self.beta_dot.as_slice());
         }
         Ok(())
@@ -387,7 +389,7 @@ impl<M: LinearInParameters + Send> Controller for SlidingLaw<M> {
     }
 }
 
-/// Implements [`Controller`] for a newtype `$ty<M>` around a `SlidingLaw<M>` in field `law`,
+/// Implements [`Controller`] for a newtype `$ty<M>` around a `SharedLaw<M>` in field `law`,
 /// and the accessors every sliding law shares (diagnostics, model, compensator).
 macro_rules! delegate_controller {
     ($ty:ident) => {
