@@ -15,6 +15,7 @@ pub mod grouping;
 pub mod linalg;
 pub mod linear_in_parameters;
 pub mod model;
+pub mod singular_values;
 pub mod spatial;
 pub mod stability;
 pub mod workspace;

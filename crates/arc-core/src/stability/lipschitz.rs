@@ -125,6 +125,7 @@ where
 
 /// ‖diag(w_out) J[rows, cols] diag(w_in)⁻¹‖₂: the spectral norm of a Jacobian block in weighted
 /// coordinates (y′ = w_out ⊙ y, x′ = w_in ⊙ x). Pass all-ones weights for the plain norm.
+/// NaN when the block has a non-finite entry (the SVD iteration runs with a limit).
 #[must_use]
 pub fn weighted_block_norm(
     j: &DMatrix<f64>,
@@ -144,7 +145,7 @@ pub fn weighted_block_norm(
     if b.is_empty() {
         return 0.0;
     }
-    b.singular_values().max()
+    crate::singular_values::singular_value_range(&b).map_or(f64::NAN, |(_, hi)| hi)
 }
 
 /// The Lipschitz estimate of one input block.

@@ -20,6 +20,7 @@
 //! actual one (T_{k+1}, e⁻, ė⁻, β) of every impact: that segment is where the Lipschitz
 //! inequality ‖Δ_z(actual) − Δ_z(nominal)‖ ≤ L_T|T − τ| + L_x‖x⁻‖ + L_β‖β − β̂_π‖ is used.
 
+use arc_core::singular_values::singular_value_range;
 use arc_core::stability::{Spread, StabilityError, estimate_lipschitz};
 use nalgebra::{DMatrix, DVector};
 
@@ -375,8 +376,10 @@ impl JumpJacobian {
             let rj = &r * j;
             lt.push(rj.column(0).norm());
             let jx = rj.columns(1, 2 * NDOF) * &l;
-            lx.push(jx.singular_values().max());
-            lb.push(rj.columns(19, NPARAMS).into_owned().singular_values().max());
+            let spectral_norm =
+                |m: &DMatrix<f64>| singular_value_range(m).map_or(f64::NAN, |r| r.1);
+            lx.push(spectral_norm(&jx));
+            lb.push(spectral_norm(&rj.columns(19, NPARAMS).into_owned()));
         }
         let worst_obs = self.k_t_observed.iter().copied().fold(0.0, f64::max);
         let kt: Vec<f64> = self.k_t_linear.iter().map(|k| k.max(worst_obs)).collect();

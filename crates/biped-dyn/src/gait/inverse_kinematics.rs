@@ -22,8 +22,9 @@
 //! [`InverseKinematics::joint_rate`].
 
 use arc_core::algorithms::body_rotation_world;
+use arc_core::singular_values::SVD_ITERATIONS_PER_DIMENSION;
 use arc_core::{DynamicsError, Workspace};
-use nalgebra::{Matrix3, SMatrix, SVector, Vector3};
+use nalgebra::{Matrix3, SMatrix, SVD, SVector, Vector3};
 use thiserror::Error;
 
 use super::task_space::{TaskPose, TaskRate};
@@ -294,7 +295,7 @@ impl InverseKinematics {
         let mut iterations = 0;
         loop {
             let jac = self.task_jacobian(side, &q)?;
-            let sigma_min = jac.singular_values().min();
+            let sigma_min = smallest_singular_value(jac);
             if sigma_min.is_nan() || sigma_min < self.options.min_singular_value {
                 return Err(IkError::Singular {
                     iteration: iterations,
@@ -362,7 +363,7 @@ impl InverseKinematics {
         rate: &TaskRate,
     ) -> Result<[f64; NDOF], IkError> {
         let jac = self.task_jacobian(side, q)?;
-        let sigma_min = jac.singular_values().min();
+        let sigma_min = smallest_singular_value(jac);
         if sigma_min.is_nan() || sigma_min < self.options.min_singular_value {
             return Err(IkError::Singular {
                 iteration: 0,
@@ -397,4 +398,17 @@ fn residual_of(pose: &TaskPose, target: &TaskPose) -> [f64; NDOF] {
     let dr = vee_skew_part(&(target.pelvis_rotation.transpose() * pose.pelvis_rotation));
     let dt = pose.swing_tip - target.swing_tip;
     [dp.x, dp.y, dp.z, dr.x, dr.y, dr.z, dt.x, dt.y, dt.z]
+}
+
+/// σ_min of the 9 × 9 task Jacobian, by an SVD with an iteration limit (NaN when it does not
+/// converge, e.g. for a non-finite Jacobian, which the callers report as singular).
+fn smallest_singular_value(jac: SMatrix<f64, NDOF, NDOF>) -> f64 {
+    SVD::try_new(
+        jac,
+        false,
+        false,
+        f64::EPSILON,
+        SVD_ITERATIONS_PER_DIMENSION * NDOF,
+    )
+    .map_or(f64::NAN, |svd| svd.singular_values.min())
 }

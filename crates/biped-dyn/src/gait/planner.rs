@@ -20,7 +20,8 @@
 //! ż_sw(0) ≥ 0, and the touchdown speed ż_sw(1) < 0. IK convergence (residual ≤ tolerance) and
 //! the Jacobian's conditioning are checked by every IK solve.
 
-use nalgebra::{DMatrix, Vector3};
+use arc_core::singular_values::SVD_ITERATIONS_PER_DIMENSION;
+use nalgebra::{DMatrix, SVD, Vector3};
 
 use super::bezier::{Bezier, bernstein};
 use super::inverse_kinematics::{IkOptions, InverseKinematics};
@@ -204,8 +205,9 @@ impl NominalPlan {
                 rhs[(j, k)] = q[k] - known;
             }
         }
-        let x = a
-            .svd(true, true)
+        let limit = SVD_ITERATIONS_PER_DIMENSION * n.max(free.len());
+        let x = SVD::try_new(a, true, true, f64::EPSILON, limit)
+            .ok_or_else(|| invalid("least-squares fit", "converged SVD", n as f64))?
             .solve(&rhs, 1e-14)
             .map_err(|_| invalid("least-squares fit", "solvable", n as f64))?;
         for (c, &i) in free.iter().enumerate() {
