@@ -111,7 +111,7 @@ def test_simulate_many_names_the_bad_index() -> None:
     good = walk_setup(steps=1)
     bad_gains = dataclasses.replace(good.controller.gains, k_xi=-1.0)
     bad = good.replace(controller=ControllerSpec(case="arc", gains=bad_gains))
-    with pytest.raises(arcbiped.InvalidParameterError, match=r"setups\[1\]: .*K_xi") as info:
+    with pytest.raises(arcbiped.InvalidParameterError, match=r"setups\[1\]: controller\.gains\.k_xi") as info:
         arcbiped.simulate_many([good, bad])
     assert isinstance(info.value, arcbiped.ArcError)
     with pytest.raises(arcbiped.InvalidParameterError, match=r"setups\[0\]: foo"):
@@ -179,3 +179,13 @@ def test_world_skeletons_accumulate_steps(ct_walk: arcbiped.SimulationResult) ->
         j = int(np.argmin(np.abs(times - t_k - 0.05)))
         assert points[j, 0, 0] == pytest.approx(0.2 * (k - 1), abs=1e-6)
         assert points[j, 0, 2] == pytest.approx(0.0, abs=1e-8)  # touchdown location tol
+
+
+def test_an_unplannable_gait_raises_the_same_in_both_batch_calls() -> None:
+    """``simulate_batch`` and ``run_summaries`` share the Rust pre-check (``plan_all``): a gait
+    that cannot be planned raises before anything runs, naming its index, in both."""
+    good = walk_setup(steps=1).to_dict()
+    bad = SimulationSetup.from_dict({"gait": {"pelvis_height": 0.52}}).to_dict()  # leg: 0.50 m
+    for call in (arcbiped._native.simulate_batch, arcbiped._native.run_summaries):
+        with pytest.raises(arcbiped.InvalidParameterError, match=r"^setups\[1\]: gait"):
+            call([good, bad])

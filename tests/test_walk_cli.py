@@ -2,13 +2,14 @@
 
 from __future__ import annotations
 
+import dataclasses
 import json
 from pathlib import Path
 
 import numpy as np
 
 from arcbiped.cli import main
-from arcbiped.config import SimulationSetup
+from arcbiped.config import SimulationSetup, paper_setup
 from arcbiped.experiments.walk import walk_setup
 
 
@@ -42,3 +43,20 @@ def test_walk_from_a_config_and_a_failed_walk(tmp_path: Path) -> None:
     assert summary["outcome"]["kind"] != "completed"
     assert summary["outcome"]["message"]
     assert (out / "stick_figure.png").stat().st_size > 1000
+
+
+def test_walk_case_flag_keeps_the_config_gains(tmp_path: Path) -> None:
+    """``--case`` sets only ``controller.case``: every gain of ``--config`` is kept (issue 11)."""
+    base = walk_setup(steps=1)
+    gains = dataclasses.replace(base.controller.gains, phi=12.5, k_xi=55.0, beta_hat0=(0.5, 0.9, 5.0))
+    mine = base.replace(controller=dataclasses.replace(base.controller, gains=gains, kp=90.0))
+    cfg = tmp_path / "in.toml"
+    mine.to_toml(cfg)
+    out = tmp_path / "o"
+    main(["walk", "--config", str(cfg), "--out", str(out), "--case", "arc", "--steps", "1"])
+    written = SimulationSetup.from_toml(out / "config.toml")
+    assert written.controller.case == "arc"
+    assert written.controller.gains == mine.controller.gains
+    assert written.controller.gains != paper_setup("arc").controller.gains
+    assert written.controller.kp == 90.0
+    assert written.replace(controller=mine.controller) == mine

@@ -3,7 +3,8 @@
 The dynamics, controllers and hybrid simulation run in Rust (``arcbiped._native``); this
 package re-exports the typed public surface. Every error arcbiped raises derives from
 :class:`ArcError`; the ones about an argument's value (shape, finiteness, parameter range,
-positive definiteness) are also :class:`ValueError`.
+positive definiteness) are also :class:`ValueError`; a value of the wrong Python type raises
+:class:`TypeMismatchError`, also a :class:`TypeError`.
 """
 
 from arcbiped._native import (
@@ -14,11 +15,12 @@ from arcbiped._native import (
     NotPositiveDefiniteError,
     ShapeError,
     SimulationError,
+    TypeMismatchError,
     __version__,
     mirror,
 )
 from arcbiped.certificate import Certificate, CertificateOptions, GainScan, certify, scan_gains
-from arcbiped.config import SimulationSetup, paper_setup
+from arcbiped.config import CASES, OUTCOME_KINDS, SimulationSetup, paper_setup
 from arcbiped.simulation import (
     Gait,
     Outcome,
@@ -30,6 +32,8 @@ from arcbiped.simulation import (
 )
 
 __all__ = [
+    "CASES",
+    "OUTCOME_KINDS",
     "ArcError",
     "Biped",
     "Certificate",
@@ -45,6 +49,7 @@ __all__ = [
     "SimulationResult",
     "SimulationSetup",
     "StepRecord",
+    "TypeMismatchError",
     "__version__",
     "certify",
     "mirror",

@@ -14,15 +14,19 @@ __all__ = [
     "NotPositiveDefiniteError",
     "ShapeError",
     "SimulationError",
+    "TypeMismatchError",
     "__version__",
     "certify",
     "check_batch",
     "check_vector",
+    "controller_cases",
     "mirror",
     "normalize_setup",
+    "outcome_kinds",
     "paper_setup",
     "run_summaries",
     "scan_gains",
+    "setup_schema",
     "simulate",
     "simulate_batch",
     "simulate_rapier",
@@ -44,6 +48,9 @@ class InvalidParameterError(ArcError, ValueError):
 
 class NotPositiveDefiniteError(ArcError, ValueError):
     """A matrix that must be symmetric positive definite is not."""
+
+class TypeMismatchError(ArcError, TypeError):
+    """A value has the wrong Python type (e.g. a string where an array or a number is expected)."""
 
 class SimulationError(ArcError):
     """A simulation failed (raised by single, non-batched runs)."""
@@ -179,8 +186,17 @@ class Gait:
 def paper_setup(case: str = "arc") -> dict[str, Any]:
     """Rust's ``Setup::paper(case)`` as the full explicit setup dict."""
 
-def normalize_setup(setup: dict[str, Any]) -> dict[str, Any]:
+def normalize_setup(setup: dict[str, Any], validate: bool = True) -> dict[str, Any]:
     """Reads a setup dict strictly and returns the full explicit dict."""
+
+def setup_schema() -> dict[str, Any]:
+    """The JSON schema of a setup dict, generated from the Rust types."""
+
+def controller_cases() -> list[str]:
+    """The controller case names, in the paper's order."""
+
+def outcome_kinds() -> list[str]:
+    """The outcome kinds of a run: ``"completed"`` and every failure kind."""
 
 def run_summaries(setups: list[dict[str, Any]]) -> list[dict[str, Any]]:
     """Runs many simulations in parallel and returns one metrics dict per run."""

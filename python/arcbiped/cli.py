@@ -81,13 +81,19 @@ def _add_sweep(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None
 
 
 def _cmd_walk(args: argparse.Namespace) -> int:
-    from arcbiped.config import ControllerSpec, SimulationSetup
+    """``--config F``: F's setup; ``--case`` and ``--steps`` then set only that one field
+    (``controller.case``, ``simulation.steps``) and keep every other value of F, its gains
+    included."""
+    import dataclasses
+
+    from arcbiped.config import SimulationSetup
     from arcbiped.experiments.walk import run_walk, walk_setup
 
     if args.config is not None:
         setup = SimulationSetup.from_toml(args.config)
         if args.case is not None:
-            setup = setup.replace(controller=ControllerSpec.paper(args.case))
+            controller = dataclasses.replace(setup.controller, case=args.case)
+            setup = setup.replace(controller=controller)
     else:
         setup = walk_setup(case=args.case or "computed_torque")
     result, _paths = run_walk(args.out, setup, steps=args.steps)
@@ -248,7 +254,8 @@ def build_parser() -> argparse.ArgumentParser:
         "--case",
         choices=list(CASES),
         default=None,
-        help="controller case with the paper's gains (default computed_torque)",
+        help="controller case (default computed_torque) with the paper's gains; with "
+        "--config, sets only controller.case and keeps the file's gains",
     )
     walk.set_defaults(func=_cmd_walk)
     _add_experiments(sub)

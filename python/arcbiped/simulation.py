@@ -51,17 +51,8 @@ __all__ = [
 
 FloatArray = NDArray[np.float64]
 
-#: The outcome kinds ("completed" or a failure).
-OUTCOME_KINDS = (
-    "completed",
-    "fell",
-    "scuffed",
-    "step_too_long",
-    "step_too_short",
-    "invalid_impact",
-    "diverged",
-    "model_failure",
-)
+#: The outcome kinds ("completed" or a failure), from Rust's ``FailureKind``.
+OUTCOME_KINDS: tuple[str, ...] = tuple(_native.outcome_kinds())
 
 
 @dataclass(frozen=True)

@@ -14,6 +14,7 @@ pub mod error;
 pub mod grouping;
 pub mod linalg;
 pub mod linear_in_parameters;
+pub mod matrix_serde;
 pub mod model;
 pub mod spatial;
 pub mod stability;

@@ -213,7 +213,7 @@ fn wrong_sizes_and_values_are_errors_not_panics() {
         ControlError::Dynamics(DynamicsError::NonFinite { what: "q", .. })
     ));
     // Gains of the wrong size for the model.
-    let g = ArcGains::paper();
+    let g = ArcGains::paper_uniform(9, &[0.5, 0.5], &[4.0, 6.0], &[2.0, 3.0]);
     let err = AdaptiveRobustControl::new(Pendulum, &g).unwrap_err();
     assert!(matches!(err, ControlError::InvalidGain { .. }), "{err}");
     // A non-PD K_ξ is rejected by every law that uses it.

@@ -5,8 +5,6 @@
 //! infinite or NaN; the Python side maps those to None), plus the Rust report's Markdown and
 //! JSON text. A panic inside the core is caught and raised as `ArcError`.
 
-use std::panic::{AssertUnwindSafe, catch_unwind};
-
 use arc_core::stability::{ContinuousRate, SearchSpace, Spread, StabilityError, TheoremBounds};
 use biped_dyn::certificate::report::gain_scan_markdown;
 use biped_dyn::certificate::{
@@ -20,8 +18,10 @@ use numpy::{IntoPyArray, PyArray1};
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict, PyList};
 
-use crate::errors::{ErrorKind, dynamics_kind, new_err};
-use crate::setup::{gait_kind, setup_err, setup_from_dict};
+use crate::errors::{
+    ErrorKind, Panic, catch_panic, dynamics_kind, gait_kind, new_err, setup_err, setup_kind,
+};
+use crate::tree::read_setup_py;
 
 /// Keys of the options dict.
 const OPTION_KEYS: [&str; 10] = [
@@ -187,7 +187,7 @@ enum Failure {
     Setup(SetupError),
     Certificate(CertificateError),
     NoStep(String),
-    Panic(String),
+    Panic(Panic),
 }
 
 impl From<SetupError> for Failure {
@@ -203,24 +203,14 @@ impl From<CertificateError> for Failure {
 }
 
 fn guarded<T>(f: impl FnOnce() -> Result<T, Failure>) -> Result<T, Failure> {
-    match catch_unwind(AssertUnwindSafe(f)) {
-        Ok(r) => r,
-        Err(payload) => {
-            let msg = payload
-                .downcast_ref::<&str>()
-                .map(|s| (*s).to_owned())
-                .or_else(|| payload.downcast_ref::<String>().cloned())
-                .unwrap_or_else(|| "unknown panic".to_owned());
-            Err(Failure::Panic(msg))
-        }
-    }
+    catch_panic(f).unwrap_or_else(|p| Err(Failure::Panic(p)))
 }
 
 /// The exception class of a certificate error.
 #[must_use]
 pub fn certificate_kind(err: &CertificateError) -> ErrorKind {
     match err {
-        CertificateError::Setup(e) => crate::setup::setup_kind(e),
+        CertificateError::Setup(e) => setup_kind(e),
         CertificateError::Gait(e) => gait_kind(e),
         CertificateError::Dynamics(e) => dynamics_kind(e),
         CertificateError::Stability(StabilityError::NotHurwitz { .. }) => {
@@ -235,11 +225,7 @@ fn failure_err(py: Python<'_>, f: &Failure) -> PyErr {
         Failure::Setup(e) => setup_err(py, e, ""),
         Failure::Certificate(e) => new_err(py, certificate_kind(e), format!("certificate: {e}")),
         Failure::NoStep(msg) => new_err(py, ErrorKind::Simulation, msg.clone()),
-        Failure::Panic(msg) => new_err(
-            py,
-            ErrorKind::Arc,
-            format!("internal error (panic in the certificate core): {msg}"),
-        ),
+        Failure::Panic(p) => p.to_err(py, "", "the certificate core"),
     }
 }
 
@@ -247,7 +233,7 @@ fn failure_err(py: Python<'_>, f: &Failure) -> PyErr {
 /// with uniform compensator gains.
 fn certifiable_setup(setup: &Bound<'_, PyAny>) -> PyResult<Setup> {
     let py = setup.py();
-    let s = setup_from_dict(setup)?;
+    let s = read_setup_py(setup)?;
     if s.controller.case != ControllerCase::Arc {
         return Err(invalid(
             py,

@@ -4,7 +4,7 @@
 //! per row). Each accepts any array-like that numpy turns into a real numeric array (float64,
 //! float32, integers, lists) and checks the shape strictly:
 //! `ShapeError("q: expected shape (9,), got (3, 3)")`. Strings, booleans, complex and object
-//! data are rejected with a `TypeError`. A C-contiguous float64 batch is borrowed without a
+//! data are rejected with a `TypeMismatchError` (an `ArcError` and a `TypeError`). A C-contiguous float64 batch is borrowed without a
 //! copy, a C-contiguous float64 vector is memcpy'd (cheaper than a numpy borrow at n = 9);
 //! anything else is converted once. Finiteness is checked by [`ensure_finite`] (the core
 //! re-checks at its own entry points).
@@ -18,7 +18,6 @@ use numpy::{
     IntoPyArray, PyArray1, PyArray2, PyArray3, PyArrayDescrMethods, PyArrayMethods,
     PyReadonlyArray2, PyUntypedArray, PyUntypedArrayMethods,
 };
-use pyo3::exceptions::PyTypeError;
 use pyo3::prelude::*;
 use pyo3::sync::PyOnceLock;
 
@@ -126,7 +125,7 @@ fn asarray(py: Python<'_>) -> PyResult<&Bound<'_, PyAny>> {
 /// Slow path: any array-like → a float64 ndarray with its shape checked by `shape_ok`.
 ///
 /// Accepts real numeric data (numpy kinds `f`, `i`, `u`); rejects booleans, complex, strings,
-/// bytes, datetimes and objects with a `TypeError`. A ragged nested list is a `ShapeError`.
+/// bytes, datetimes and objects with a `TypeMismatchError`. A ragged nested list is a `ShapeError`.
 fn convert<'py>(
     name: &str,
     obj: &Bound<'py, PyAny>,
@@ -147,6 +146,14 @@ fn convert<'py>(
                     );
                     out.set_cause(py, Some(err));
                     out
+                } else if err.is_instance_of::<pyo3::exceptions::PyTypeError>(py) {
+                    let out = new_err(
+                        py,
+                        ErrorKind::TypeMismatch,
+                        format!("{name}: expected a real numeric array, got {err}"),
+                    );
+                    out.set_cause(py, Some(err));
+                    out
                 } else {
                     err
                 }
@@ -158,9 +165,13 @@ fn convert<'py>(
     let kind = dtype.kind();
     if !matches!(kind, b'f' | b'i' | b'u') {
         let dtype_repr = dtype.str()?;
-        return Err(PyTypeError::new_err(format!(
-            "{name}: expected a real numeric array (float or integer), got dtype {dtype_repr}"
-        )));
+        return Err(new_err(
+            py,
+            ErrorKind::TypeMismatch,
+            format!(
+                "{name}: expected a real numeric array (float or integer), got dtype {dtype_repr}"
+            ),
+        ));
     }
     if !shape_ok(array.shape()) {
         return Err(shape_error(py, name, expected, array.shape()));
@@ -180,7 +191,7 @@ fn convert<'py>(
 /// input is converted once (lists, float32, integers, non-contiguous or byte-swapped arrays).
 ///
 /// # Errors
-/// `ShapeError` if the shape is not (n,); `TypeError` for non-numeric data.
+/// `ShapeError` if the shape is not (n,); `TypeMismatchError` for non-numeric data.
 pub fn read_vector<'py>(name: &str, obj: &Bound<'py, PyAny>, n: usize) -> PyResult<Vector<'py>> {
     if let Ok(array) = obj.cast::<PyArray1<f64>>() {
         if array.len() != n {
@@ -218,7 +229,7 @@ pub fn read_vector<'py>(name: &str, obj: &Bound<'py, PyAny>, n: usize) -> PyResu
 /// Fast path (no copy): a C-contiguous float64 ndarray of shape (N, n).
 ///
 /// # Errors
-/// `ShapeError` if the array is not 2-D with n columns; `TypeError` for non-numeric data.
+/// `ShapeError` if the array is not 2-D with n columns; `TypeMismatchError` for non-numeric data.
 pub fn read_batch<'py>(name: &str, obj: &Bound<'py, PyAny>, n: usize) -> PyResult<Batch<'py>> {
     let expected = format!("(N, {n})");
     if let Ok(array) = obj.cast::<PyArray2<f64>>() {

@@ -6,6 +6,7 @@
 //! ├── NonFiniteError(ArcError, ValueError)             NaN or ±inf in an input
 //! ├── InvalidParameterError(ArcError, ValueError)      non-positive mass or length, bad gain, bad tree
 //! ├── NotPositiveDefiniteError(ArcError, ValueError)   a matrix that must be SPD is not
+//! ├── TypeMismatchError(ArcError, TypeError)           a string, set, … where a number is expected
 //! └── SimulationError(ArcError)                        a simulation failure raised outside batches
 //! ```
 //!
@@ -18,13 +19,21 @@
 //! tracebacks read `arcbiped.ShapeError: …` and instances pickle by reference to the package.
 //!
 //! Rust raises them with [`new_err`] (`new_err(py, ErrorKind::Shape, msg)`), and maps the
-//! core's errors with [`dynamics_err`] / [`control_err`] or the [`OrRaise`] extension
-//! (`result.or_raise(py)?`). There is no `impl From<DynamicsError> for PyErr`: the orphan rule
-//! forbids it here, and the Python type lookup needs the `py` token anyway.
+//! core's errors with [`dynamics_err`] / [`control_err`] / [`setup_err`] or the [`OrRaise`]
+//! extension (`result.or_raise(py)?`). There is no `impl From<DynamicsError> for PyErr`: the
+//! orphan rule forbids it here, and the Python type lookup needs the `py` token anyway. This
+//! file is the one map from a core error to its class.
+//!
+//! [`catch_panic`] is the one panic guard: every binding that calls into the core runs the
+//! call through it, so a panic never unwinds into Python (it is raised as `ArcError`).
+
+use std::panic::{AssertUnwindSafe, catch_unwind};
 
 use arc_core::DynamicsError;
 use arc_core::control::ControlError;
-use pyo3::exceptions::{PyException, PyValueError};
+use biped_dyn::gait::GaitError;
+use biped_dyn::simulation::{KeyProblem, SetupError};
+use pyo3::exceptions::{PyException, PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::sync::PyOnceLock;
 use pyo3::types::{PyDict, PyTuple, PyType};
@@ -45,18 +54,21 @@ pub enum ErrorKind {
     InvalidParameter,
     /// `NotPositiveDefiniteError(ArcError, ValueError)`: a matrix that must be SPD is not.
     NotPositiveDefinite,
+    /// `TypeMismatchError(ArcError, TypeError)`: a value of the wrong Python type.
+    TypeMismatch,
     /// `SimulationError(ArcError)`: a simulation failed (raised outside batch calls).
     Simulation,
 }
 
 impl ErrorKind {
     /// Every class, base first (the order the classes are built in).
-    pub const ALL: [Self; 6] = [
+    pub const ALL: [Self; 7] = [
         Self::Arc,
         Self::Shape,
         Self::NonFinite,
         Self::InvalidParameter,
         Self::NotPositiveDefinite,
+        Self::TypeMismatch,
         Self::Simulation,
     ];
 
@@ -69,6 +81,7 @@ impl ErrorKind {
             Self::NonFinite => "NonFiniteError",
             Self::InvalidParameter => "InvalidParameterError",
             Self::NotPositiveDefinite => "NotPositiveDefiniteError",
+            Self::TypeMismatch => "TypeMismatchError",
             Self::Simulation => "SimulationError",
         }
     }
@@ -87,6 +100,10 @@ impl ErrorKind {
                 "A matrix that must be symmetric positive definite is not \
                  (e.g. the mass matrix at a singular configuration)."
             }
+            Self::TypeMismatch => {
+                "A value has the wrong Python type (e.g. a string where an array or a number \
+                 is expected)."
+            }
             Self::Simulation => "A simulation failed (raised by single, non-batched runs).",
         }
     }
@@ -104,10 +121,10 @@ impl ErrorKind {
     }
 }
 
-static TYPES: PyOnceLock<[Py<PyType>; 6]> = PyOnceLock::new();
+static TYPES: PyOnceLock<[Py<PyType>; 7]> = PyOnceLock::new();
 
-/// Builds the six classes with `type(name, bases, namespace)`, base first.
-fn build_types(py: Python<'_>) -> PyResult<[Py<PyType>; 6]> {
+/// Builds the seven classes with `type(name, bases, namespace)`, base first.
+fn build_types(py: Python<'_>) -> PyResult<[Py<PyType>; 7]> {
     let make = |kind: ErrorKind, bases: Bound<'_, PyTuple>| -> PyResult<Py<PyType>> {
         let namespace = PyDict::new(py);
         namespace.set_item("__module__", EXCEPTION_MODULE)?;
@@ -124,6 +141,8 @@ fn build_types(py: Python<'_>) -> PyResult<[Py<PyType>; 6]> {
     let child = |kind: ErrorKind| -> PyResult<Py<PyType>> {
         let bases = if kind.is_value_error() {
             PyTuple::new(py, [base.bind(py).clone(), py.get_type::<PyValueError>()])?
+        } else if kind == ErrorKind::TypeMismatch {
+            PyTuple::new(py, [base.bind(py).clone(), py.get_type::<PyTypeError>()])?
         } else {
             PyTuple::new(py, [base.bind(py).clone()])?
         };
@@ -135,6 +154,7 @@ fn build_types(py: Python<'_>) -> PyResult<[Py<PyType>; 6]> {
         child(ErrorKind::NonFinite)?,
         child(ErrorKind::InvalidParameter)?,
         child(ErrorKind::NotPositiveDefinite)?,
+        child(ErrorKind::TypeMismatch)?,
         child(ErrorKind::Simulation)?,
     ])
 }
@@ -202,6 +222,85 @@ pub fn control_err(py: Python<'_>, err: &ControlError) -> PyErr {
         }
         _ => new_err(py, ErrorKind::Arc, err.to_string()),
     }
+}
+
+/// The exception class of a gait error.
+#[must_use]
+pub fn gait_kind(err: &GaitError) -> ErrorKind {
+    match err {
+        GaitError::Dimension { .. } => ErrorKind::Shape,
+        GaitError::NonFiniteInput { .. } => ErrorKind::NonFinite,
+        GaitError::Dynamics(inner) => dynamics_kind(inner),
+        // an unrealisable gait (IK, plan checks, reset map) is a bad parameter choice too
+        _ => ErrorKind::InvalidParameter,
+    }
+}
+
+fn control_kind(err: &ControlError) -> ErrorKind {
+    match err {
+        ControlError::Dynamics(inner) => dynamics_kind(inner),
+        ControlError::InvalidGain { .. } | ControlError::InvalidSetting { .. } => {
+            ErrorKind::InvalidParameter
+        }
+        _ => ErrorKind::Arc,
+    }
+}
+
+/// The exception class of a setup error: a key of the wrong shape is a `ShapeError`, every
+/// other bad key (unknown, wrong type in the tree, out of range) an `InvalidParameterError`.
+#[must_use]
+pub fn setup_kind(err: &SetupError) -> ErrorKind {
+    match err {
+        SetupError::Key(e) => match e.problem {
+            KeyProblem::Shape => ErrorKind::Shape,
+            KeyProblem::Unknown | KeyProblem::Type | KeyProblem::Invalid => {
+                ErrorKind::InvalidParameter
+            }
+        },
+        SetupError::Robot(e) => dynamics_kind(e),
+        SetupError::Gait(e) => gait_kind(e),
+        SetupError::Control(e) => control_kind(e),
+        SetupError::Simulation(_) => ErrorKind::InvalidParameter,
+    }
+}
+
+/// Maps a setup error to its Python exception; `prefix` names the setup (e.g. `"setups[2]: "`).
+#[must_use]
+pub fn setup_err(py: Python<'_>, err: &SetupError, prefix: &str) -> PyErr {
+    new_err(py, setup_kind(err), format!("{prefix}{err}"))
+}
+
+/// A panic caught at the binding boundary, with its message.
+#[derive(Debug)]
+pub struct Panic(String);
+
+impl Panic {
+    /// The `ArcError` it is raised as: `"{prefix}internal error (panic in {core}): {msg}"`.
+    #[must_use]
+    pub fn to_err(&self, py: Python<'_>, prefix: &str, core: &str) -> PyErr {
+        new_err(
+            py,
+            ErrorKind::Arc,
+            format!("{prefix}internal error (panic in {core}): {}", self.0),
+        )
+    }
+}
+
+/// Runs `f`, catching a panic (the one panic guard of the bindings; callable without the GIL,
+/// e.g. inside `py.detach` or a rayon worker).
+///
+/// # Errors
+/// [`Panic`] with the panic's message.
+pub fn catch_panic<T>(f: impl FnOnce() -> T) -> Result<T, Panic> {
+    catch_unwind(AssertUnwindSafe(f)).map_err(|payload| {
+        Panic(
+            payload
+                .downcast_ref::<&str>()
+                .map(|s| (*s).to_owned())
+                .or_else(|| payload.downcast_ref::<String>().cloned())
+                .unwrap_or_else(|| "unknown panic".to_owned()),
+        )
+    })
 }
 
 /// `result.or_raise(py)?` turns a core `Result` into a `PyResult` with the mapped exception.

@@ -9,8 +9,8 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
 use crate::conv;
-use crate::errors::{ErrorKind, new_err};
-use crate::setup::{gait_kind, setup_err, setup_from_dict};
+use crate::errors::{ErrorKind, gait_kind, new_err, setup_err};
+use crate::tree::read_setup_py;
 
 fn gait_err(py: Python<'_>, err: &GaitError) -> PyErr {
     new_err(py, gait_kind(err), err.to_string())
@@ -35,12 +35,12 @@ impl PyGait {
     fn new(py: Python<'_>, setup: Option<&Bound<'_, PyAny>>) -> PyResult<Self> {
         let s = match setup {
             None => Setup::paper(biped_dyn::simulation::ControllerCase::Arc),
-            Some(d) => setup_from_dict(d)?,
+            Some(d) => read_setup_py(d)?,
         };
         let gait = s.build_gait().map_err(|e| setup_err(py, &e, ""))?;
         Ok(Self {
             gait,
-            reset: ImpactReset::new(s.plant),
+            reset: ImpactReset::new(s.robot),
         })
     }
 

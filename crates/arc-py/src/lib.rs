@@ -1,7 +1,8 @@
 //! arcbiped native bindings, built by maturin into `arcbiped._native`.
 //!
-//! Layout: [`errors`] holds the Python exception tree and the mapping of the core's errors,
-//! [`conv`] the numpy adapters. Each binding only converts (via [`conv`]), calls the core and
+//! Layout: [`errors`] holds the Python exception tree, the one mapping of the core's errors
+//! and the one panic guard, [`conv`] the numpy adapters, [`tree`] the schema-free dict ↔
+//! value-tree converter that setups travel through. Each binding only converts (via [`conv`]), calls the core and
 //! maps the error (via [`errors`]); no math lives here.
 
 pub mod biped;
@@ -13,6 +14,7 @@ pub mod metrics;
 pub mod rapier;
 pub mod setup;
 pub mod simulation;
+pub mod tree;
 
 use numpy::{PyArray1, PyArray2};
 use pyo3::prelude::*;
@@ -83,6 +85,9 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<gait::PyGait>()?;
     m.add_function(wrap_pyfunction!(setup::paper_setup, m)?)?;
     m.add_function(wrap_pyfunction!(setup::normalize_setup, m)?)?;
+    m.add_function(wrap_pyfunction!(setup::setup_schema, m)?)?;
+    m.add_function(wrap_pyfunction!(setup::controller_cases, m)?)?;
+    m.add_function(wrap_pyfunction!(setup::outcome_kinds, m)?)?;
     m.add_function(wrap_pyfunction!(simulation::simulate, m)?)?;
     m.add_function(wrap_pyfunction!(simulation::simulate_batch, m)?)?;
     m.add_function(wrap_pyfunction!(metrics::run_summaries, m)?)?;

@@ -2,15 +2,32 @@
 //! released) reduced to their metrics in Rust (`biped_dyn::simulation::run_many`), for sweeps
 //! where whole trajectories would not fit in memory.
 
-use std::panic::{AssertUnwindSafe, catch_unwind};
-
-use biped_dyn::simulation::{RunMetrics, RunSummary, Setup, run_summary, validate_all};
+use biped_dyn::simulation::{RunMetrics, RunSummary, Setup, plan_all, run_summary};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 use rayon::prelude::*;
 
-use crate::errors::{ErrorKind, new_err};
-use crate::setup::{setup_err, setup_from_dict};
+use crate::errors::{Panic, catch_panic, setup_err};
+use crate::tree::read_setup_py;
+
+/// Reads every setup dict of a batch; an error names the setup's index (`setups[3]: …`).
+///
+/// # Errors
+/// The first unreadable setup's error, its message prefixed with its index.
+pub fn read_setups(setups: &Bound<'_, PyList>) -> PyResult<Vec<Setup>> {
+    let py = setups.py();
+    setups
+        .iter()
+        .enumerate()
+        .map(|(i, item)| {
+            read_setup_py(&item).map_err(|e| {
+                let out = PyErr::from_type(e.get_type(py), format!("setups[{i}]: {}", e.value(py)));
+                out.set_cause(py, Some(e));
+                out
+            })
+        })
+        .collect()
+}
 
 /// The metrics of one run as a dict (keys as the fields of `RunMetrics`; `steps` a list).
 ///
@@ -54,21 +71,12 @@ fn summary_dict<'py>(py: Python<'py>, s: &RunSummary) -> PyResult<Bound<'py, PyD
     Ok(d)
 }
 
-fn guarded(setup: &Setup) -> Result<RunSummary, String> {
-    catch_unwind(AssertUnwindSafe(|| run_summary(setup))).map_err(|payload| {
-        payload
-            .downcast_ref::<&str>()
-            .map(|s| (*s).to_owned())
-            .or_else(|| payload.downcast_ref::<String>().cloned())
-            .unwrap_or_else(|| "unknown panic".to_owned())
-    })
-}
-
 /// Runs many simulations in parallel and returns one metrics dict per run, in order.
 ///
-/// Every setup is read and checked first, so an invalid one raises before anything runs,
-/// naming its index; a physical failure (or a gait that cannot be planned) is that run's own
-/// ``outcome``, with ``failure_t`` and ``message``.
+/// Every setup is read, checked and its gait planned first (``plan_all`` in Rust, as for
+/// ``simulate_batch``), so an invalid setup or an unplannable gait raises before anything
+/// runs, naming its index; a physical failure is that run's own ``outcome``, with
+/// ``failure_t`` and ``message``.
 ///
 /// :param setups: a list of setup dicts (see ``arcbiped.config``).
 /// :returns: dicts with ``outcome``, ``steps_completed``, ``failure_t``, ``message``,
@@ -79,31 +87,21 @@ fn guarded(setup: &Setup) -> Result<RunSummary, String> {
 #[pyfunction]
 pub fn run_summaries<'py>(setups: &Bound<'py, PyList>) -> PyResult<Vec<Bound<'py, PyDict>>> {
     let py = setups.py();
-    let mut parsed = Vec::with_capacity(setups.len());
-    for (i, item) in setups.iter().enumerate() {
-        let s = setup_from_dict(&item).map_err(|e| {
-            let out = PyErr::from_type(e.get_type(py), format!("setups[{i}]: {}", e.value(py)));
-            out.set_cause(py, Some(e));
-            out
-        })?;
-        parsed.push(s);
-    }
-    if let Err((i, e)) = py.detach(|| validate_all(&parsed)) {
+    let parsed = read_setups(setups)?;
+    if let Err((i, e)) = py.detach(|| plan_all(&parsed)) {
         return Err(setup_err(py, &e, &format!("setups[{i}]: ")));
     }
-    let results: Vec<Result<RunSummary, String>> =
-        py.detach(|| parsed.par_iter().map(guarded).collect());
+    let results: Vec<Result<RunSummary, Panic>> = py.detach(|| {
+        parsed
+            .par_iter()
+            .map(|s| catch_panic(|| run_summary(s)))
+            .collect()
+    });
     let mut out = Vec::with_capacity(results.len());
     for (i, r) in results.into_iter().enumerate() {
         match r {
             Ok(s) => out.push(summary_dict(py, &s)?),
-            Err(msg) => {
-                return Err(new_err(
-                    py,
-                    ErrorKind::Arc,
-                    format!("setups[{i}]: internal error (panic in the simulation core): {msg}"),
-                ));
-            }
+            Err(p) => return Err(p.to_err(py, &format!("setups[{i}]: "), "the simulation core")),
         }
     }
     Ok(out)

@@ -4,15 +4,13 @@
 //! dict with what only a contact plant has (foot slip, per-touchdown impulses and rates next
 //! to arcbiped's impact map at rapier's pre-impact state).
 
-use std::panic::{AssertUnwindSafe, catch_unwind};
-
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 use rapier_plant::{ContactOptions, WalkError, WalkOptions, WalkResult, walk_on_rapier};
 
-use crate::errors::{ErrorKind, new_err};
-use crate::setup::{setup_err, setup_from_dict};
+use crate::errors::{ErrorKind, catch_panic, new_err, setup_err};
 use crate::simulation::with_metrics;
+use crate::tree::read_setup_py;
 
 fn walk_err(py: Python<'_>, err: &WalkError) -> PyErr {
     match err {
@@ -84,7 +82,7 @@ pub fn simulate_rapier<'py>(setup: &Bound<'py, PyAny>, dt: f64) -> PyResult<Boun
             format!("dt: expected a positive time step (s), got {dt}"),
         ));
     }
-    let s = setup_from_dict(setup)?;
+    let s = read_setup_py(setup)?;
     let options = WalkOptions {
         contact: ContactOptions {
             dt,
@@ -92,20 +90,14 @@ pub fn simulate_rapier<'py>(setup: &Bound<'py, PyAny>, dt: f64) -> PyResult<Boun
         },
         ..WalkOptions::default()
     };
-    let run = py.detach(|| catch_unwind(AssertUnwindSafe(|| walk_on_rapier(&s, &options))));
+    let run = py.detach(|| catch_panic(|| walk_on_rapier(&s, &options)));
     let walk = match run {
         Ok(Ok(w)) => w,
         Ok(Err(e)) => return Err(walk_err(py, &e)),
-        Err(_) => {
-            return Err(new_err(
-                py,
-                ErrorKind::Arc,
-                "internal error (panic in the rapier plant)",
-            ));
-        }
+        Err(p) => return Err(p.to_err(py, "", "the rapier plant")),
     };
     let plant = plant_dict(py, &walk, dt)?;
-    let d = with_metrics(py, walk.result, s.plant.masses)?;
+    let d = with_metrics(py, walk.result, s.robot.masses)?;
     d.set_item("plant", plant)?;
     Ok(d)
 }

@@ -1,13 +1,11 @@
-//! `_native.simulate` / `_native.simulate_batch`: a setup dict in ([`crate::setup`]), the
+//! `_native.simulate` / `_native.simulate_batch`: a setup dict in ([`crate::tree`]), the
 //! hybrid walking simulation of `biped_dyn::simulation::Setup::run` with the GIL released, a
 //! dict of numpy arrays out. A physical failure (fall, scuff, …) is the result's `outcome`,
 //! never an exception; invalid inputs raise before anything runs. A panic inside the core is
 //! caught and raised as `ArcError` (it never unwinds into Python).
 
-use std::panic::{AssertUnwindSafe, catch_unwind};
-
 use biped_dyn::simulation::{
-    Outcome, Setup, SetupError, SimulationResult, StepRecord, run_metrics,
+    Outcome, Setup, SetupError, SimulationResult, StepRecord, plan_all, run_metrics,
 };
 use biped_dyn::{NDOF, NPARAMS, Side};
 use numpy::{IntoPyArray, PyArray1};
@@ -16,9 +14,9 @@ use pyo3::types::{PyDict, PyList};
 use rayon::prelude::*;
 
 use crate::conv;
-use crate::errors::{ErrorKind, new_err};
-use crate::metrics::metrics_dict;
-use crate::setup::{setup_err, setup_from_dict};
+use crate::errors::{Panic, catch_panic, setup_err};
+use crate::metrics::{metrics_dict, read_setups};
+use crate::tree::read_setup_py;
 
 /// 0 for a left stance leg, 1 for right (the `side` column of a result).
 fn side_code(side: Side) -> i8 {
@@ -131,32 +129,21 @@ fn result_dict(py: Python<'_>, r: SimulationResult) -> PyResult<Bound<'_, PyDict
 /// The outcome of one guarded run: the result, a setup error, or a caught panic.
 enum RunError {
     Setup(SetupError),
-    Panic(String),
+    Panic(Panic),
 }
 
 fn run_guarded(setup: &Setup) -> Result<SimulationResult, RunError> {
-    match catch_unwind(AssertUnwindSafe(|| setup.run())) {
+    match catch_panic(|| setup.run()) {
         Ok(Ok(r)) => Ok(r),
         Ok(Err(e)) => Err(RunError::Setup(e)),
-        Err(payload) => {
-            let msg = payload
-                .downcast_ref::<&str>()
-                .map(|s| (*s).to_owned())
-                .or_else(|| payload.downcast_ref::<String>().cloned())
-                .unwrap_or_else(|| "unknown panic".to_owned());
-            Err(RunError::Panic(msg))
-        }
+        Err(p) => Err(RunError::Panic(p)),
     }
 }
 
-fn run_err(py: Python<'_>, err: &RunError, prefix: &str) -> PyErr {
+fn run_err(py: Python<'_>, err: RunError, prefix: &str) -> PyErr {
     match err {
-        RunError::Setup(e) => setup_err(py, e, prefix),
-        RunError::Panic(msg) => new_err(
-            py,
-            ErrorKind::Arc,
-            format!("{prefix}internal error (panic in the simulation core): {msg}"),
-        ),
+        RunError::Setup(e) => setup_err(py, &e, prefix),
+        RunError::Panic(p) => p.to_err(py, prefix, "the simulation core"),
     }
 }
 
@@ -186,56 +173,35 @@ pub(crate) fn with_metrics(
 #[pyfunction]
 pub fn simulate<'py>(setup: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyDict>> {
     let py = setup.py();
-    let s = setup_from_dict(setup)?;
+    let s = read_setup_py(setup)?;
     let result = py.detach(|| run_guarded(&s));
     match result {
-        Ok(r) => with_metrics(py, r, s.plant.masses),
-        Err(e) => Err(run_err(py, &e, "")),
+        Ok(r) => with_metrics(py, r, s.robot.masses),
+        Err(e) => Err(run_err(py, e, "")),
     }
 }
 
-/// Runs several simulations in parallel (rayon, GIL released). Every setup is read and its
-/// plant, controller and gait are built first, so an invalid setup raises before anything
-/// runs, naming its index; a physical failure is that run's own ``outcome``.
+/// Runs several simulations in parallel (rayon, GIL released). Every setup is read, checked
+/// and its gait planned first (``plan_all`` in Rust, as for ``run_summaries``), so an invalid
+/// setup or an unplannable gait raises before anything runs, naming its index; a physical
+/// failure is that run's own ``outcome``.
 ///
 /// :param setups: a list of setup dicts.
 /// :returns: the result dicts, in order.
 #[pyfunction]
 pub fn simulate_batch<'py>(setups: &Bound<'py, PyList>) -> PyResult<Vec<Bound<'py, PyDict>>> {
     let py = setups.py();
-    let mut parsed = Vec::with_capacity(setups.len());
-    for (i, item) in setups.iter().enumerate() {
-        let s = setup_from_dict(&item).map_err(|e| {
-            let msg = format!("setups[{i}]: {}", e.value(py));
-            let out = PyErr::from_type(e.get_type(py), msg);
-            out.set_cause(py, Some(e));
-            out
-        })?;
-        parsed.push(s);
-    }
-    let checks: Vec<Result<(), SetupError>> = py.detach(|| {
-        parsed
-            .par_iter()
-            .map(|s| {
-                s.build_plant()?;
-                s.build_controller()?;
-                s.build_gait()?;
-                Ok(())
-            })
-            .collect()
-    });
-    for (i, c) in checks.iter().enumerate() {
-        if let Err(e) = c {
-            return Err(setup_err(py, e, &format!("setups[{i}]: ")));
-        }
+    let parsed = read_setups(setups)?;
+    if let Err((i, e)) = py.detach(|| plan_all(&parsed)) {
+        return Err(setup_err(py, &e, &format!("setups[{i}]: ")));
     }
     let results: Vec<Result<SimulationResult, RunError>> =
         py.detach(|| parsed.par_iter().map(run_guarded).collect());
     let mut out = Vec::with_capacity(results.len());
     for (i, r) in results.into_iter().enumerate() {
         match r {
-            Ok(r) => out.push(with_metrics(py, r, parsed[i].plant.masses)?),
-            Err(e) => return Err(run_err(py, &e, &format!("setups[{i}]: "))),
+            Ok(r) => out.push(with_metrics(py, r, parsed[i].robot.masses)?),
+            Err(e) => return Err(run_err(py, e, &format!("setups[{i}]: "))),
         }
     }
     Ok(out)

@@ -2,8 +2,8 @@
 //! the step table: `cargo run --release -p biped-dyn --example walk_arc [STEPS] [RTOL] [CONTROL_PERIOD]`
 //! (a control period in seconds selects sampled-data control with a zero-order hold).
 
+use arc_core::control::AdaptiveRobustControl;
 use arc_core::control::uncertainty::BaselineUnmodeled;
-use arc_core::control::{AdaptiveRobustControl, ArcGains};
 use biped_dyn::gait::{Gait, GaitOptions, NominalGaitSpec};
 use biped_dyn::simulation::{
     ControlTiming, ImpactReset, IntegratorChoice, Plant, SimulationConfig, simulate,
@@ -19,7 +19,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         None => ControlTiming::Continuous,
     };
     let params = BipedParams::paper();
-    let gains = ArcGains::paper();
+    let gains = biped_dyn::simulation::paper::paper_gains();
     let mut reset = ImpactReset::new(params);
     let mut gait = Gait::new(
         params,

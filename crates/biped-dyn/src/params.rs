@@ -4,9 +4,12 @@
 //! f0 ≡ 0.
 
 use arc_core::DynamicsError;
+use schemars::JsonSchema;
+use serde::{Deserialize, Serialize};
 
 /// Geometry, masses and gravity of the 9-DOF biped (SI units).
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
 pub struct BipedParams {
     /// l1, lower limb (ankle → knee), m. MODEL.md §1.4: 0.25.
     pub lower_limb_length: f64,

@@ -3,10 +3,14 @@
 //! Reflecting y → −y maps a left-stance configuration to a right-stance one: yaw and roll
 //! angles change sign, pitch and knee angles do not, D = diag(−1, −1, 1, 1, 1, −1, −1, 1, 1).
 
+use schemars::JsonSchema;
+use serde::{Deserialize, Serialize};
+
 use crate::NDOF;
 
 /// Which leg is the stance leg.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize, JsonSchema)]
+#[serde(rename_all = "lowercase")]
 pub enum Side {
     /// The left leg is on the ground (stance hip at +w/2 of the pelvis centre).
     Left,

@@ -28,7 +28,7 @@ fn ct_setup(initial: InitialCondition, first_side: Side, steps: usize) -> Setup 
     let mut s = Setup::paper(ControllerCase::ComputedTorque);
     s.unmodeled = UnmodeledSpec::default();
     s.noise = None;
-    s.first_side = first_side;
+    s.gait.first_side = first_side;
     s.simulation.steps = steps;
     s.simulation.initial = initial;
     s.simulation.integrator = IntegratorChoice::Dopri5 {

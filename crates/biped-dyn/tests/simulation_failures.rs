@@ -57,10 +57,10 @@ fn expect_failure(
 
 fn passive_run(limits: FailureLimits, arm: f64) -> SimulationResult {
     let mut setup = ct_setup();
-    setup.gait_options.guard_arm_fraction = arm;
+    setup.gait.options.guard_arm_fraction = arm;
     let mut plant = setup.build_plant().unwrap();
     let mut gait = setup.build_gait().unwrap();
-    let mut reset = ImpactReset::new(setup.plant);
+    let mut reset = ImpactReset::new(setup.robot);
     let config = SimulationConfig {
         steps: 1,
         initial: InitialCondition::on_reference(0.15),
@@ -193,7 +193,7 @@ fn swing_foot_held_up_makes_the_step_too_long() {
     let setup = ct_setup();
     let mut plant = setup.build_plant().unwrap();
     let mut gait = setup.build_gait().unwrap();
-    let mut reset = ImpactReset::new(setup.plant);
+    let mut reset = ImpactReset::new(setup.robot);
     let mut ctrl = FootUp(setup.build_controller().unwrap());
     let config = SimulationConfig {
         steps: 1,
@@ -220,7 +220,7 @@ fn rk4_with_a_huge_step_on_arc_diverges() {
     expect_failure(&r, FailureKind::Fell, (0.06, 0.08));
     setup.simulation.limits.min_hip_height = -1e9;
     setup.simulation.limits.scuff_depth = 1e9;
-    setup.gait_options.guard_arm_fraction = 0.99;
+    setup.gait.options.guard_arm_fraction = 0.99;
     let r = setup.run().unwrap();
     let f = expect_failure(&r, FailureKind::Diverged, (0.06, 0.5));
     let size = f.q.iter().chain(&f.qd).fold(0.0_f64, |m, v| m.max(v.abs()));
@@ -242,9 +242,9 @@ fn negative_rtol_is_a_setup_error() {
         SetupError::Simulation(SimulationSetupError::InvalidSetting { what: "rtol", value, .. }) if value == -1e-8
     ));
     // and the same through simulate() directly, before anything is integrated
-    let mut plant = Plant::new(setup.plant, None, None).unwrap();
+    let mut plant = Plant::new(setup.robot, None, None).unwrap();
     let mut gait = setup.build_gait().unwrap();
-    let mut reset = ImpactReset::new(setup.plant);
+    let mut reset = ImpactReset::new(setup.robot);
     let err = simulate(
         &mut plant,
         &mut ConstantTorque::zero(),

@@ -57,7 +57,7 @@ fn invalid_setups_are_named_and_unplannable_gaits_are_rows() {
     assert_eq!(index, 1);
     assert!(err.to_string().contains("phi"), "{err}");
     let mut unreachable = quick(ControllerCase::ComputedTorque, 0.0);
-    unreachable.gait.pelvis_height = 0.52; // the leg is 0.50 m long
+    unreachable.gait.spec.pelvis_height = 0.52; // the leg is 0.50 m long
     let summary = run_summary(&unreachable);
     assert_eq!(summary.metrics.outcome, "model_failure");
     assert!(summary.message.contains("gait"), "{}", summary.message);

@@ -46,7 +46,7 @@ fn touchdown_is_on_the_ground_and_bracketed_within_1e_10_s() {
     let mut controller = setup.build_controller().expect("controller");
     assert_eq!(controller.state_len(), 0);
     let mut gait = setup.build_gait().expect("gait");
-    let mut reset = ImpactReset::new(setup.plant);
+    let mut reset = ImpactReset::new(setup.robot);
     let t0 = setup.simulation.initial.start_phase * gait.period();
     let (mut q, mut qd, mut qdd) = ([0.0; NDOF], [0.0; NDOF], [0.0; NDOF]);
     gait.sample(t0, &mut q, &mut qd, &mut qdd).unwrap();
@@ -95,7 +95,7 @@ fn touchdown_is_on_the_ground_and_bracketed_within_1e_10_s() {
             "no sign change within ±1e-10 s: {z_before:.3e}, {z_after:.3e}"
         );
         // on to the next phase: the recorded post-impact state and the re-planned gait
-        gait.on_impact(s.end, s.side, setup.plant.masses, &mut reset)
+        gait.on_impact(s.end, s.side, setup.robot.masses, &mut reset)
             .unwrap();
         x = s.q_plus.iter().chain(&s.qd_plus).copied().collect();
         t = s.end;
@@ -132,9 +132,9 @@ fn guard_is_not_fooled_by_the_foot_starting_on_the_ground() {
     // the arming window is what makes this work: armed from t = 0 the same run is stopped at
     // once (touchdown at the start, or a spurious crossing just after lift-off)
     let mut unarmed = setup.clone();
-    unarmed.gait_options = GaitOptions {
+    unarmed.gait.options = GaitOptions {
         guard_arm_fraction: 0.0,
-        ..unarmed.gait_options
+        ..unarmed.gait.options
     };
     let r0 = unarmed.run().expect("valid setup");
     let first = r0.steps.first().map(|s| s.end - s.start);

@@ -22,7 +22,7 @@ fn main() {
         .or(ContactOptions::default().contact_softness);
     let mut setup = Setup::paper(ControllerCase::Arc);
     setup.simulation.steps = steps;
-    let beta = setup.plant.masses;
+    let beta = setup.robot.masses;
     let options = WalkOptions {
         contact: ContactOptions {
             dt,

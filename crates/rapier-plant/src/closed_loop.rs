@@ -286,10 +286,10 @@ fn fail(
 )]
 pub fn walk_on_rapier(setup: &Setup, options: &WalkOptions) -> Result<WalkResult, WalkError> {
     let dt = options.contact.dt;
-    let mut plant = ContactPlant::new(setup.plant, options.contact)?;
+    let mut plant = ContactPlant::new(setup.robot, options.contact)?;
     let mut controller = setup.build_controller()?;
     let mut gait: Gait = setup.build_gait()?;
-    let mut reset = ImpactReset::new(setup.plant);
+    let mut reset = ImpactReset::new(setup.robot);
     let mut unmodeled = if options.unmodeled {
         unmodeled_term(setup)?
     } else {
@@ -511,7 +511,7 @@ pub fn walk_on_rapier(setup: &Setup, options: &WalkOptions) -> Result<WalkResult
                 if let Some(why) = config.limits.step_too_short(&gait, k, step_start, t) {
                     break 'run fail(FailureKind::StepTooShort, t, k, q, qd, why);
                 }
-                let map = match impact_map(&setup.plant, side, &q, &qd) {
+                let map = match impact_map(&setup.robot, side, &q, &qd) {
                     Ok(m) => m,
                     Err(e) => {
                         break 'run fail(FailureKind::ModelFailure, t, k, q, qd, e.to_string());
@@ -549,10 +549,10 @@ pub fn walk_on_rapier(setup: &Setup, options: &WalkOptions) -> Result<WalkResult
             };
             let old_foot_vz = plant.foot_velocity(side).z;
             let contact_duration = l.steps as f64 * dt;
-            let mass = setup.plant.total_mass();
+            let mass = setup.robot.total_mass();
             // Δp = J_landing + J_old + (0, 0, −m g)·duration
             let contact_impulse = plant.linear_momentum() - l.momentum_before - l.old_foot_impulse
-                + Vector3::new(0.0, 0.0, mass * setup.plant.gravity * contact_duration);
+                + Vector3::new(0.0, 0.0, mass * setup.robot.gravity * contact_duration);
             if let Err(e) = plant.hold(swing) {
                 break 'run fail(FailureKind::ModelFailure, t, k, q, qd, e.to_string());
             }
@@ -564,7 +564,7 @@ pub fn walk_on_rapier(setup: &Setup, options: &WalkOptions) -> Result<WalkResult
             let beta_hat = if beta.iter().all(|b| b.is_finite()) {
                 beta
             } else {
-                setup.plant.masses
+                setup.robot.masses
             };
             let planned_start = gait.planned_step_start();
             let replan = match gait.on_impact(t, side, beta_hat, &mut reset) {
@@ -601,7 +601,7 @@ pub fn walk_on_rapier(setup: &Setup, options: &WalkOptions) -> Result<WalkResult
                 old_foot_impulse: l.old_foot_impulse,
                 impulse_window: contact_impulse,
                 weight_impulse_window: mass
-                    * setup.plant.gravity
+                    * setup.robot.gravity
                     * dt
                     * (l.steps + options.impulse_window) as f64,
                 old_foot_vertical_velocity: old_foot_vz,

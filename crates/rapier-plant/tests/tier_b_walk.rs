@@ -94,8 +94,8 @@ fn ten_steps_on_rapier() {
         gaps.iter().all(|g| *g < 0.12),
         "relative rate gaps {gaps:?}"
     );
-    let m = run_metrics(&walk.result, setup.plant.masses);
-    let reference = run_metrics(&setup.run().expect("biped-dyn runs"), setup.plant.masses);
+    let m = run_metrics(&walk.result, setup.robot.masses);
+    let reference = run_metrics(&setup.run().expect("biped-dyn runs"), setup.robot.masses);
     for (a, b) in m.steps.iter().zip(&reference.steps) {
         assert!(
             (a.final_error_inf - b.final_error_inf).abs() < 0.25 * b.final_error_inf,

@@ -14,7 +14,7 @@ from typing import Any
 
 import numpy as np
 
-from arcbiped.config import ControllerCase, ControllerSpec, SimulationSetup
+from arcbiped.config import ControllerCase, SimulationSetup, paper_setup
 from arcbiped.experiments.common import (
     ExperimentConfig,
     metrics_markdown,
@@ -52,10 +52,10 @@ def case_setups(cfg: CompareConfig) -> dict[str, SimulationSetup]:
     base = cfg.run_setup()
     out: dict[str, SimulationSetup] = {}
     for case in cfg.cases:
-        spec = ControllerSpec.paper(case)  # type: ignore[arg-type]
+        spec = paper_setup(case).controller  # type: ignore[arg-type]
         out[CASE_TITLES.get(case, case)] = base.replace(controller=spec)
     if cfg.ac_extra_k_xi > 0 and "ac" in cfg.cases:
-        spec = ControllerSpec.paper("ac")
+        spec = paper_setup("ac").controller
         gains = dataclasses.replace(spec.gains, k_xi=cfg.ac_extra_k_xi)
         out[f"Case 2 AC (K_ξ = {cfg.ac_extra_k_xi:g} I)"] = base.replace(
             controller=dataclasses.replace(spec, gains=gains)

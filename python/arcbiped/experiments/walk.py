@@ -18,7 +18,6 @@ from numpy.typing import NDArray
 from arcbiped._native import Biped
 from arcbiped.config import (
     ControllerCase,
-    ControllerSpec,
     InitialCondition,
     SimulationSetup,
     UncertaintySpec,
@@ -36,12 +35,10 @@ def walk_setup(steps: int = 4, case: ControllerCase = "computed_torque") -> Simu
     """The paper's robot and gait with ``case`` (paper gains), no unmodeled term, starting on
     the reference at s = 0, walking ``steps`` steps."""
     base = paper_setup(case)
+    on_reference = InitialCondition(start_phase=0.0, position_error=0.0, velocity_error=0.0)
     return base.replace(
-        controller=ControllerSpec.paper(case),
-        uncertainty=UncertaintySpec.none(),
-        simulation=dataclasses.replace(
-            base.simulation, steps=steps, initial=InitialCondition.on_reference(0.0)
-        ),
+        uncertainty=UncertaintySpec(baseline=False),
+        simulation=dataclasses.replace(base.simulation, steps=steps, initial=on_reference),
     )
 
 

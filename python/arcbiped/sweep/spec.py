@@ -22,7 +22,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from arcbiped import InvalidParameterError
+from arcbiped import InvalidParameterError, _native
 
 if sys.version_info >= (3, 11):
     import tomllib
@@ -32,8 +32,8 @@ else:  # Python 3.10: the same parser, as the tomli package
 #: The version of the spec format (bumped on an incompatible change; part of the hash).
 SPEC_FORMAT = 1
 
-#: The controller cases of ``arcbiped.config.paper_setup``.
-CASES = ("io_pd", "ac", "rc", "arc", "computed_torque")
+#: The controller cases of ``arcbiped.config.paper_setup`` (Rust's ``ControllerCase``).
+CASES: tuple[str, ...] = tuple(_native.controller_cases())
 
 #: Setup paths that the sampled uncertainties own (a grid or ``set`` entry may not touch them
 #: when the matching ``[sample.*]`` table is present).

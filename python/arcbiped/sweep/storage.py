@@ -29,7 +29,7 @@ from typing import Any
 import pyarrow as pa
 import pyarrow.parquet as pq
 
-from arcbiped import ArcError, InvalidParameterError
+from arcbiped import ArcError, InvalidParameterError, _native
 from arcbiped.sweep.sampling import NDOF, Plan, input_columns
 
 MANIFEST = "manifest.json"
@@ -39,17 +39,8 @@ FORMAT = "arcbiped-sweep/1"
 _CHUNK_RE = re.compile(r"^runs-(\d{9})-(\d{9})\.parquet$")
 _TMP_PREFIX = ".tmp-"
 
-#: The outcomes ``run_summaries`` reports.
-OUTCOMES = (
-    "completed",
-    "fell",
-    "scuffed",
-    "step_too_long",
-    "step_too_short",
-    "invalid_impact",
-    "diverged",
-    "model_failure",
-)
+#: The outcomes ``run_summaries`` reports (Rust's ``FailureKind``, plus "completed").
+OUTCOMES: tuple[str, ...] = tuple(_native.outcome_kinds())
 _SCALAR_FLOATS = (
     "failure_t",
     "time_to_threshold",

@@ -1,41 +1,63 @@
-//! The gains of the ARC law (MODEL.md §4.1, numbers of §4.2) and their validation.
+//! The gains of the ARC law (MODEL.md §4.1) and their validation. The paper's values for the
+//! biped (Section V, MODEL.md §4.2) are not defined here: arc-core knows no robot; they are
+//! biped-dyn's `paper` module. [`ArcGains::paper_uniform`] gives the paper's scalar gains for
+//! any n with a caller-supplied parameter box.
 //!
-//! | field | size | meaning | paper value (§4.2) |
+//! | field | size | meaning | paper's scalar value |
 //! |---|---|---|---|
 //! | `a_c`, `b_c`, `c_c`, `d_c` | n × n | compensator ẋ_c = A_c x_c + B_c e, y_c = C_c x_c + D_c e | 0, 100 I, I, 20 I |
 //! | `k_xi` | n × n | K_ξ, linear feedback −K_ξ ξ | 40 I |
 //! | `k_s` | n × n | K_s, boundary-layer gain of eq. (12) | 20 I |
 //! | `phi`, `eps1`, `eps2` | scalars | φ, ε1, ε2 of eq. (12) | 30, 1, 0.5 |
 //! | `gamma` | p × p | Γ, adaptation gain of β̂̇ = −Γ Yᵀ ξ | 40 I |
-//! | `beta_min`, `beta_max` | p | projection box | [−1.1, −0.4, −1.2], [3.4, 2.3, 16.8] |
-//! | `eps_beta` | p | ε_β, projection margin (§4.3 [D]) | 0.01 each |
-//! | `h_f` | scalar | assumed bound on ‖f̃‖ in h_s = ‖Y‖_F β_M + h_f (§4.3 [D]) | 30 |
-//! | `beta_hat0` | p | β̂(0) | [2.7, 2.1, 10.8] |
+//! | `beta_min`, `beta_max` | p | projection box | the model's |
+//! | `eps_beta` | p | ε_β, projection margin | 0.01 each |
+//! | `h_f` | scalar | assumed bound on ‖f̃‖ in h_s = ‖Y‖_F β_M + h_f | 30 |
+//! | `beta_hat0` | p | β̂(0) | the model's |
 //!
 //! Requirements checked by [`ArcGains::validate`] (each controller checks the subset it uses
 //! when it is built): consistent dimensions; every entry finite; K_ξ, K_s, Γ symmetric
 //! positive definite (Cholesky); C_c invertible; A_z = [[A_c, B_c], [−C_c, −D_c]] Hurwitz
 //! (condition C5); β_min < β_max componentwise; φ, ε1, ε2, ε_β > 0; h_f ≥ 0.
+//!
+//! Serde form: the field names below, matrices as lists of rows, vectors as lists
+//! ([`crate::matrix_serde`]); an unknown key is an error.
 
 use nalgebra::{DMatrix, DVector};
+use schemars::JsonSchema;
+use serde::{Deserialize, Serialize};
 
 use crate::control::checks::{check_gain_vector, check_non_negative, check_positive, check_spd};
 use crate::control::{Compensator, ControlError, RobustTerm, SmoothProjection};
+use crate::matrix_serde::{rows, vector};
 
 /// All gains of the ARC law and of the baselines that share its structure (AC, RC).
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
 pub struct ArcGains {
     /// A_c (n × n).
+    #[serde(with = "rows")]
+    #[schemars(with = "Vec<Vec<f64>>")]
     pub a_c: DMatrix<f64>,
     /// B_c (n × n).
+    #[serde(with = "rows")]
+    #[schemars(with = "Vec<Vec<f64>>")]
     pub b_c: DMatrix<f64>,
     /// C_c (n × n), invertible.
+    #[serde(with = "rows")]
+    #[schemars(with = "Vec<Vec<f64>>")]
     pub c_c: DMatrix<f64>,
     /// D_c (n × n).
+    #[serde(with = "rows")]
+    #[schemars(with = "Vec<Vec<f64>>")]
     pub d_c: DMatrix<f64>,
     /// K_ξ (n × n), symmetric positive definite.
+    #[serde(with = "rows")]
+    #[schemars(with = "Vec<Vec<f64>>")]
     pub k_xi: DMatrix<f64>,
     /// K_s (n × n), symmetric positive definite.
+    #[serde(with = "rows")]
+    #[schemars(with = "Vec<Vec<f64>>")]
     pub k_s: DMatrix<f64>,
     /// φ > 0 (eq. (12)).
     pub phi: f64,
@@ -44,16 +66,26 @@ pub struct ArcGains {
     /// ε2 > 0 (eq. (12)).
     pub eps2: f64,
     /// Γ (p × p), symmetric positive definite.
+    #[serde(with = "rows")]
+    #[schemars(with = "Vec<Vec<f64>>")]
     pub gamma: DMatrix<f64>,
-    /// β_min (p), lower corner of the parameter box.
+    /// β_min (p), lower corner of the parameter box (the parameters' unit, kg for masses).
+    #[serde(with = "vector")]
+    #[schemars(with = "Vec<f64>")]
     pub beta_min: DVector<f64>,
     /// β_max (p), upper corner of the parameter box, β_min < β_max.
+    #[serde(with = "vector")]
+    #[schemars(with = "Vec<f64>")]
     pub beta_max: DVector<f64>,
     /// ε_β (p), projection margins, > 0.
+    #[serde(with = "vector")]
+    #[schemars(with = "Vec<f64>")]
     pub eps_beta: DVector<f64>,
-    /// h_f ≥ 0, the assumed bound on ‖f̃‖.
+    /// h_f ≥ 0, the assumed bound on ‖f̃‖ (the torque unit, N·m).
     pub h_f: f64,
     /// β̂(0) (p), initial raw estimate.
+    #[serde(with = "vector")]
+    #[schemars(with = "Vec<f64>")]
     pub beta_hat0: DVector<f64>,
 }
 
@@ -83,14 +115,6 @@ impl ArcGains {
             h_f: 30.0,
             beta_hat0: DVector::from_column_slice(beta_hat0),
         }
-    }
-
-    /// The paper's gains for the biped, n = 9, p = 3 (MODEL.md §4.2): β_min = [−1.1, −0.4,
-    /// −1.2], β_max = [3.4, 2.3, 16.8], β̂(0) = [2.7, 2.1, 10.8] kg, the rest as
-    /// [`Self::paper_uniform`].
-    #[must_use]
-    pub fn paper() -> Self {
-        Self::paper_uniform(9, &[-1.1, -0.4, -1.2], &[3.4, 2.3, 16.8], &[2.7, 2.1, 10.8])
     }
 
     /// Returns the gains with K_ξ = k I (e.g. 60 for the AC baseline, MODEL.md §4.4).
@@ -225,12 +249,18 @@ impl ArcGains {
 mod tests {
     use super::*;
 
+    /// The paper's scalar gains, n = 9, with a box β ∈ [−1, 3]³ around β̂(0) = 1.
+    fn sample() -> ArcGains {
+        ArcGains::paper_uniform(9, &[-1.0; 3], &[3.0; 3], &[1.0; 3])
+    }
+
     #[test]
-    fn paper_gains_validate() {
-        let g = ArcGains::paper();
+    fn paper_uniform_gains_validate() {
+        let g = sample();
         assert_eq!((g.ndof(), g.nparams()), (9, 3));
         g.validate().unwrap();
-        assert!((g.beta_m().unwrap() - 18.76).abs() < 0.01);
+        // β_M = ‖[4.01, 4.01, 4.01]‖ = 4.01 √3
+        assert!((g.beta_m().unwrap() - 4.01 * 3f64.sqrt()).abs() < 1e-12);
         assert_eq!(g.clone().with_k_xi(60.0).k_xi[(4, 4)], 60.0);
     }
 
@@ -246,51 +276,51 @@ mod tests {
 
     #[test]
     fn bad_gains_rejected_with_named_errors() {
-        let mut g = ArcGains::paper();
+        let mut g = sample();
         g.k_xi[(2, 2)] = -1.0;
         let r = expect(&g, "K_xi");
         assert!(r.contains("positive definite") && r.contains("-1"), "{r}");
 
-        let mut g = ArcGains::paper();
+        let mut g = sample();
         g.k_xi[(0, 1)] = 3.0;
         let r = expect(&g, "K_xi");
         assert!(r.contains("symmetric"), "{r}");
 
-        let mut g = ArcGains::paper();
+        let mut g = sample();
         g.d_c = -g.d_c.clone();
         let r = expect(&g, "A_z");
         assert!(r.contains("Hurwitz"), "{r}");
 
-        let mut g = ArcGains::paper();
+        let mut g = sample();
         g.c_c[(3, 3)] = 0.0;
         expect(&g, "C_c");
 
-        let mut g = ArcGains::paper();
+        let mut g = sample();
         g.gamma = DMatrix::identity(2, 2);
         let r = expect(&g, "Gamma");
         assert!(r.contains("3x3"), "{r}");
 
-        let mut g = ArcGains::paper();
-        g.beta_min[1] = 2.3;
+        let mut g = sample();
+        g.beta_min[1] = 3.5;
         let r = expect(&g, "beta_min");
-        assert!(r.contains("2.3"), "{r}");
+        assert!(r.contains("3.5"), "{r}");
 
-        let mut g = ArcGains::paper();
+        let mut g = sample();
         g.phi = 0.0;
         expect(&g, "phi");
-        let mut g = ArcGains::paper();
+        let mut g = sample();
         g.eps2 = f64::NAN;
         expect(&g, "eps2");
-        let mut g = ArcGains::paper();
+        let mut g = sample();
         g.h_f = -1.0;
         expect(&g, "h_f");
-        let mut g = ArcGains::paper();
+        let mut g = sample();
         g.eps_beta[0] = 0.0;
         expect(&g, "eps_beta");
-        let mut g = ArcGains::paper();
+        let mut g = sample();
         g.beta_hat0[0] = f64::INFINITY;
         expect(&g, "beta_hat0");
-        let mut g = ArcGains::paper();
+        let mut g = sample();
         g.k_s = DMatrix::identity(8, 8);
         expect(&g, "K_s");
     }

@@ -121,12 +121,12 @@ pub fn analyze(
     }
     let contexts = replay_impacts(setup, result)?;
     let jacobian = sample_jacobians(&contexts, options.segment_points)?;
-    let mass = walking_region_mass_bounds(setup.plant, result, options.region)?;
+    let mass = walking_region_mass_bounds(setup.robot, result, options.region)?;
     let durations: Vec<f64> = result.steps.iter().map(|s| s.end - s.start).collect();
     let period = contexts[0].period;
     let dt_min = durations.iter().copied().fold(f64::INFINITY, f64::min);
     let dt_max = durations.iter().copied().fold(period, f64::max);
-    let range = setup.gait_options.phase_range;
+    let range = setup.gait.options.phase_range;
     Ok(Analysis {
         contexts,
         jacobian,
@@ -470,7 +470,7 @@ pub fn trace_of(
         c_c: g.c_c.clone(),
         d_c: g.d_c.clone(),
     };
-    lyapunov_trace(setup.plant, result, &analysis.contexts, &w)
+    lyapunov_trace(setup.robot, result, &analysis.contexts, &w)
 }
 
 fn attach_trace(

@@ -179,7 +179,7 @@ pub fn replay_impacts(
     result: &SimulationResult,
 ) -> Result<Vec<ImpactContext>, CertificateError> {
     let mut gait = setup.build_gait()?;
-    let mut reset = ImpactReset::new(setup.plant);
+    let mut reset = ImpactReset::new(setup.robot);
     let len = result.controller_state_len;
     if len < NDOF {
         return Err(CertificateError::Data(format!(
@@ -217,8 +217,8 @@ pub fn replay_impacts(
             before,
             after: gait.bezier().clone(),
             planning_masses: report.planning_masses,
-            true_masses: setup.plant.masses,
-            params: setup.plant,
+            true_masses: setup.robot.masses,
+            params: setup.robot,
             e_minus,
             ed_minus,
             xc_minus,

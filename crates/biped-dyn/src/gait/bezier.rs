@@ -10,15 +10,32 @@
 //! early or late impact); [`PhaseRange`] says how far that is allowed.
 //! Evaluation allocates nothing.
 
+use schemars::JsonSchema;
+use serde::{Deserialize, Serialize};
+
 use super::GaitError;
 
-/// The allowed phase range for extrapolation, default [−0.25, 1.25] (MODEL.md §3.2).
-#[derive(Clone, Copy, Debug, PartialEq)]
+/// The allowed phase range for extrapolation, default [−0.25, 1.25] (MODEL.md §3.2). Serde
+/// form: the pair [min, max].
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(from = "[f64; 2]", into = "[f64; 2]")]
 pub struct PhaseRange {
     /// Smallest allowed s (≤ 0).
     pub min: f64,
     /// Largest allowed s (≥ 1).
     pub max: f64,
+}
+
+impl From<[f64; 2]> for PhaseRange {
+    fn from([min, max]: [f64; 2]) -> Self {
+        Self { min, max }
+    }
+}
+
+impl From<PhaseRange> for [f64; 2] {
+    fn from(r: PhaseRange) -> Self {
+        [r.min, r.max]
+    }
 }
 
 impl Default for PhaseRange {

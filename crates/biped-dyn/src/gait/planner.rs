@@ -22,20 +22,26 @@
 
 use nalgebra::{DMatrix, Vector3};
 
+use schemars::JsonSchema;
+use serde::{Deserialize, Serialize};
+
 use super::bezier::{Bezier, bernstein};
 use super::inverse_kinematics::{IkOptions, InverseKinematics};
 use super::task_space::{NominalGaitSpec, NominalTaskGait};
 use super::{GaitError, PlanViolation, check_finite};
 use crate::{Biped, BipedParams, NDOF, Side, mirror};
 
-/// Settings of the nominal fit and the plan checks.
-#[derive(Clone, Copy, Debug, PartialEq)]
+/// Settings of the nominal fit and the plan checks (flattened into a setup's `gait` section;
+/// the IK's Newton settings are not part of a setup).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
 pub struct PlanOptions {
     /// Bezier degree M (≥ 4). Default 6 (MODEL.md §3.2).
+    #[serde(rename = "bezier_degree")]
     pub degree: usize,
     /// Number N of IK samples of the nominal step, s_j = j/(N − 1) (≥ M + 1). Default 41.
     pub fit_samples: usize,
     /// Newton settings of the IK.
+    #[serde(skip)]
     pub ik: IkOptions,
     /// Number of phase samples of the swing-height check on (0, 1). Default 400.
     pub check_samples: usize,

@@ -34,6 +34,8 @@
 //!   at any phase.
 
 use nalgebra::Vector3;
+use schemars::JsonSchema;
+use serde::{Deserialize, Serialize};
 
 use super::bezier::{Bezier, PhaseRange};
 use super::planner::{NominalPlan, PlanOptions, StepCheck, check_step, check_violations};
@@ -41,12 +43,14 @@ use super::task_space::NominalGaitSpec;
 use super::{GaitError, PlanViolation, ResetMap, check_finite};
 use crate::{Biped, BipedParams, NDOF, NPARAMS, Side};
 
-/// Settings of the reference gait.
-#[derive(Clone, Copy, Debug, PartialEq)]
+/// Settings of the reference gait (flattened into a setup's `gait` section).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
 pub struct GaitOptions {
     /// Nominal fit and plan-check settings.
+    #[serde(flatten)]
     pub plan: PlanOptions,
-    /// Allowed phase range for extrapolation. Default [−0.25, 1.25].
+    /// Allowed phase range for extrapolation, [min, max]. Default [−0.25, 1.25].
+    #[schemars(with = "[f64; 2]")]
     pub phase_range: PhaseRange,
     /// Floor applied to each planning mass (kg, > 0). Default 0.05.
     pub mass_floor: f64,
@@ -66,6 +70,32 @@ impl Default for GaitOptions {
             guard_arm_fraction: 0.2,
             strict_checks: true,
         }
+    }
+}
+
+impl GaitOptions {
+    /// Checks the phase range, the mass floor and the guard-arming fraction (the fit and plan
+    /// settings are checked when the nominal step is planned).
+    ///
+    /// # Errors
+    /// [`GaitError::InvalidSpec`] naming the first offending setting.
+    pub fn validate(&self) -> Result<(), GaitError> {
+        self.phase_range.validate()?;
+        if !(self.mass_floor.is_finite() && self.mass_floor > 0.0) {
+            return Err(GaitError::InvalidSpec {
+                what: "mass_floor",
+                requirement: "positive and finite (kg)",
+                value: self.mass_floor,
+            });
+        }
+        if !(self.guard_arm_fraction >= 0.0 && self.guard_arm_fraction < 1.0) {
+            return Err(GaitError::InvalidSpec {
+                what: "guard_arm_fraction",
+                requirement: "in [0, 1)",
+                value: self.guard_arm_fraction,
+            });
+        }
+        Ok(())
     }
 }
 
@@ -142,21 +172,7 @@ impl Gait {
         beta_hat0: [f64; NPARAMS],
         reset: &mut R,
     ) -> Result<Self, GaitError> {
-        options.phase_range.validate()?;
-        if !(options.mass_floor.is_finite() && options.mass_floor > 0.0) {
-            return Err(GaitError::InvalidSpec {
-                what: "mass_floor",
-                requirement: "positive and finite (kg)",
-                value: options.mass_floor,
-            });
-        }
-        if !(options.guard_arm_fraction >= 0.0 && options.guard_arm_fraction < 1.0) {
-            return Err(GaitError::InvalidSpec {
-                what: "guard_arm_fraction",
-                requirement: "in [0, 1)",
-                value: options.guard_arm_fraction,
-            });
-        }
+        options.validate()?;
         let plan = NominalPlan::new(params, spec, options.plan)?;
         let bipeds = [
             Biped::new(params, Side::Left)?,

@@ -23,11 +23,15 @@
 
 use nalgebra::{Matrix3, Matrix4, Vector3, Vector4};
 
+use schemars::JsonSchema;
+use serde::{Deserialize, Serialize};
+
 use super::GaitError;
 use crate::{BipedParams, Side};
 
-/// The nominal gait's parameters (SI units; defaults MODEL.md §3.2).
-#[derive(Clone, Copy, Debug, PartialEq)]
+/// The nominal gait's parameters (SI units; defaults MODEL.md §3.2). In a setup they share the
+/// `gait` section with [`crate::gait::GaitOptions`] (flattened), which denies unknown keys.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
 pub struct NominalGaitSpec {
     /// T_s, duration of one step, s. Default 0.40.
     pub step_period: f64,

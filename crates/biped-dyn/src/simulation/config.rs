@@ -1,12 +1,19 @@
 //! What a simulation run does: number of steps, integrator and tolerance, control timing,
 //! the limits that declare a failure, and the initial tracking error (MODEL.md §3.2, §4.2).
 
+use schemars::JsonSchema;
+use serde::{Deserialize, Serialize};
+
+use super::key_error::{KeyError, check_range};
 use crate::NDOF;
 use crate::gait::Gait;
 use crate::integrator::{Dopri5Options, Method};
 
 /// The integrator of the continuous phases (the result states it; see docs/work-precision.md).
-#[derive(Clone, Copy, Debug, PartialEq)]
+/// Serde form: a table tagged by `method` (`"dopri5"`, `"rk4"`); a new variant is one more
+/// arm here, in [`Self::method`], [`Self::describe`] and [`Self::refined`].
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(tag = "method", rename_all = "lowercase", deny_unknown_fields)]
 pub enum IntegratorChoice {
     /// Adaptive Dormand–Prince 5(4), mixed tolerance |err_i| ≤ atol + rtol |x_i|.
     Dopri5 {
@@ -70,8 +77,9 @@ impl IntegratorChoice {
     }
 }
 
-/// When the controller is evaluated.
-#[derive(Clone, Copy, Debug, PartialEq)]
+/// When the controller is evaluated. Serde form: a table tagged by `mode`.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(tag = "mode", rename_all = "lowercase", deny_unknown_fields)]
 pub enum ControlTiming {
     /// Inside the ODE at every evaluation, as in the paper.
     Continuous,
@@ -80,12 +88,14 @@ pub enum ControlTiming {
     /// at every impact, where the controller is evaluated at once (event-triggered update).
     Sampled {
         /// Sample period (s), e.g. 1e-3 for 1 kHz.
+        #[serde(rename = "control_period")]
         period: f64,
     },
 }
 
 /// The limits beyond which a run is a failure (MODEL.md §3.2 and issue text).
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
 pub struct FailureLimits {
     /// The robot has fallen when the stance hip drops below this height (m). Default 0.30;
     /// a negative height disables the fall guard.
@@ -131,7 +141,8 @@ impl Default for FailureLimits {
 }
 
 /// The start of a run: phase s0 of step 1 and the error added to the reference there.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
 pub struct InitialCondition {
     /// s0: the run starts at t0 = s0·T_s (the swing foot is on the ground at s = 0, so an
     /// offset there may put it below ground; MODEL.md §3.2). Default 0.15.
@@ -165,7 +176,8 @@ impl InitialCondition {
 }
 
 /// Everything about a run except the robot, gait and controller objects.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
 pub struct SimulationConfig {
     /// Steps to complete (impacts to reach).
     pub steps: usize,
@@ -191,5 +203,65 @@ impl Default for SimulationConfig {
             limits: FailureLimits::default(),
             initial: InitialCondition::default(),
         }
+    }
+}
+
+impl SimulationConfig {
+    /// Checks every setting's range; errors name the key path under `simulation`.
+    ///
+    /// # Errors
+    /// The first setting out of range.
+    pub fn validate(&self) -> Result<(), KeyError> {
+        const POSITIVE: &str = "a positive number";
+        const UNIT: &str = "a number in [0, 1)";
+        if self.steps == 0 {
+            return Err(KeyError::range("simulation.steps", "at least 1", 0.0));
+        }
+        let p = self.record_period;
+        check_range("simulation.record_period", p, p > 0.0, POSITIVE)?;
+        match self.integrator {
+            IntegratorChoice::Dopri5 { rtol, atol } => {
+                check_range("simulation.integrator.rtol", rtol, rtol > 0.0, POSITIVE)?;
+                check_range("simulation.integrator.atol", atol, atol > 0.0, POSITIVE)?;
+            }
+            IntegratorChoice::Rk4 { dt } => {
+                check_range("simulation.integrator.dt", dt, dt > 0.0, POSITIVE)?;
+            }
+        }
+        if let ControlTiming::Sampled { period } = self.timing {
+            let path = "simulation.timing.control_period";
+            check_range(path, period, period > 0.0, POSITIVE)?;
+        }
+        let l = &self.limits;
+        let h = l.min_hip_height;
+        check_range(
+            "simulation.limits.min_hip_height",
+            h,
+            true,
+            "a finite number",
+        )?;
+        let d = l.scuff_depth;
+        check_range("simulation.limits.scuff_depth", d, d > 0.0, POSITIVE)?;
+        let f = l.min_step_fraction;
+        let path = "simulation.limits.min_step_fraction";
+        check_range(path, f, (0.0..1.0).contains(&f), UNIT)?;
+        let i = &self.initial;
+        let s0 = i.start_phase;
+        check_range(
+            "simulation.initial.start_phase",
+            s0,
+            (0.0..1.0).contains(&s0),
+            UNIT,
+        )?;
+        for (key, values) in [
+            ("position_error", &i.position_error),
+            ("velocity_error", &i.velocity_error),
+        ] {
+            for (j, v) in values.iter().enumerate() {
+                let path = format!("simulation.initial.{key}[{j}]");
+                check_range(&path, *v, true, "a finite number")?;
+            }
+        }
+        Ok(())
     }
 }

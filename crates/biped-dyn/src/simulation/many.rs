@@ -1,8 +1,10 @@
 //! Many independent runs in parallel (rayon), for comparisons and sweeps: each run is
 //! [`Setup::run`] followed by [`run_metrics`], so only the metrics travel back (a 3-step run
 //! records ~1200 samples; 10 000 of them would not fit in memory as trajectories). A run whose
-//! gait cannot be planned is reported as a model failure, never as an aborted batch; invalid
-//! inputs are caught up front by [`validate_all`].
+//! gait cannot be planned is reported as a model failure by [`run_summary`], never as an
+//! aborted batch; invalid inputs are caught up front by [`validate_all`]. The Python batch
+//! calls check first with [`plan_all`] (inputs and planning), so both raise for an
+//! unplannable gait before anything runs.
 
 use rayon::prelude::*;
 
@@ -35,6 +37,23 @@ pub fn validate_all(setups: &[Setup]) -> Result<(), (usize, SetupError)> {
         .try_for_each(|(i, s)| s.validate().map_err(|e| (i, e)))
 }
 
+/// Checks every setup and plans its gait (in parallel); the error names the first failing
+/// one's index.
+///
+/// # Errors
+/// `(index, error)` of the first setup that is invalid or whose gait cannot be planned.
+pub fn plan_all(setups: &[Setup]) -> Result<(), (usize, SetupError)> {
+    validate_all(setups)?;
+    let planned: Vec<Result<(), SetupError>> = setups
+        .par_iter()
+        .map(|s| s.build_gait().map(|_| ()))
+        .collect();
+    planned
+        .into_iter()
+        .enumerate()
+        .try_for_each(|(i, r)| r.map_err(|e| (i, e)))
+}
+
 /// Runs one setup to its summary; planning failures become a model-failure summary.
 #[must_use]
 pub fn run_summary(setup: &Setup) -> RunSummary {
@@ -45,7 +64,7 @@ pub fn run_summary(setup: &Setup) -> RunSummary {
                 Outcome::Failed(f) => (f.t, f.message.clone()),
             };
             RunSummary {
-                metrics: run_metrics(&result, setup.plant.masses),
+                metrics: run_metrics(&result, setup.robot.masses),
                 failure_t,
                 message,
                 stats: result.stats,

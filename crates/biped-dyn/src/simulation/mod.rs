@@ -12,24 +12,34 @@
 //! - [`metrics`]: the scalar metrics of a run (tracking, torque, chattering, estimates).
 //! - [`outcome`]: how a run ended ([`Outcome`]) and the per-step records.
 //! - [`run`]: [`simulate`], the step loop.
-//! - [`setup`]: a whole experiment as plain data ([`Setup`], [`Setup::paper`]) and its run.
+//! - [`setup`]: a whole experiment as plain data ([`Setup`]) and its run.
+//! - [`paper`]: the paper's Section V setup, the one place its values are written.
+//! - [`setup_tree`]: a setup as a value tree (TOML, Python dicts): strict reading over the
+//!   paper's defaults, key-path errors ([`key_error`]), the JSON schema.
 
 pub mod closed_loop;
 pub mod config;
+pub mod key_error;
 pub mod many;
 pub mod metrics;
 pub mod outcome;
+pub mod paper;
 pub mod reset;
 pub mod run;
 pub mod setup;
+pub mod setup_tree;
 
 pub use closed_loop::{ClosedLoop, ClosedLoopError, Plant};
 pub use config::{
     ControlTiming, FailureLimits, InitialCondition, IntegratorChoice, SimulationConfig,
 };
-pub use many::{RunSummary, run_many, run_summary, validate_all};
+pub use key_error::{KeyError, KeyProblem};
+pub use many::{RunSummary, plan_all, run_many, run_summary, validate_all};
 pub use metrics::{RunMetrics, StepMetrics, run_metrics};
 pub use outcome::{FailureKind, Outcome, SimulationFailure, SimulationResult, StepRecord};
 pub use reset::ImpactReset;
 pub use run::{SimulationSetupError, simulate};
-pub use setup::{ControllerCase, ControllerSpec, NoiseSpec, Setup, SetupError, UnmodeledSpec};
+pub use setup::{
+    ControllerCase, ControllerSpec, GaitSetup, NoiseSpec, Setup, SetupError, UnmodeledSpec,
+};
+pub use setup_tree::{expand_setup, read_setup, setup_schema, setup_tree};

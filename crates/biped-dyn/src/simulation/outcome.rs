@@ -24,6 +24,17 @@ pub enum FailureKind {
 }
 
 impl FailureKind {
+    /// Every kind, in declaration order.
+    pub const ALL: [FailureKind; 7] = [
+        FailureKind::Fell,
+        FailureKind::Scuffed,
+        FailureKind::StepTooLong,
+        FailureKind::StepTooShort,
+        FailureKind::InvalidImpact,
+        FailureKind::Diverged,
+        FailureKind::ModelFailure,
+    ];
+
     /// Lower-case name used in reports ("fell", "scuffed", …).
     #[must_use]
     pub fn name(self) -> &'static str {

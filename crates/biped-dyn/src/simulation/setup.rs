@@ -1,7 +1,12 @@
 //! A complete experiment as plain data: the true robot, the gait, the controller case and its
 //! gains, the unmodeled terms and sensor noise, and the simulation settings. [`Setup::run`]
 //! builds every object from it and simulates, so a setup can be stored, varied in a sweep and
-//! rerun exactly. [`Setup::paper`] is the paper's Section V (MODEL.md §4.2–§4.4).
+//! rerun exactly. [`Setup::paper`] (module [`super::paper`]) is the paper's Section V.
+//!
+//! These types are the one definition of a setup: their serde form (field names, nesting,
+//! enums tagged by `case`, `method`, `mode`) is the TOML / Python dict schema, read by
+//! [`super::setup_tree::read_setup`]; their doc comments are the schema's documentation
+//! ([`super::setup_tree::setup_schema`]); [`Setup::validate`] names the key path of a bad value.
 
 use arc_core::DynamicsError;
 use arc_core::control::uncertainty::{
@@ -12,34 +17,53 @@ use arc_core::control::{
     RobustControl, TorqueSaturation,
 };
 use nalgebra::DMatrix;
+use schemars::JsonSchema;
+use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
 use super::closed_loop::Plant;
 use super::config::SimulationConfig;
+use super::key_error::{KeyError, KeyProblem, check_range};
 use super::outcome::SimulationResult;
 use super::reset::ImpactReset;
 use super::run::{SimulationSetupError, simulate};
 use crate::gait::{Gait, GaitError, GaitOptions, NominalGaitSpec};
-use crate::{BipedParams, NDOF, Side, StanceModel};
+use crate::{BipedParams, NDOF, NPARAMS, Side, StanceModel};
 
-/// The compared controllers (MODEL.md §4.4), plus the exact-model reference.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+/// The compared controllers (MODEL.md §4.4), plus the exact-model reference. The serde
+/// names are the short names of [`Self::name`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize, JsonSchema)]
 pub enum ControllerCase {
     /// Case 1: input-output linearization + PD on the nominal (wrong) model β̂(0).
+    #[serde(rename = "io_pd")]
     IoPd,
     /// Case 2: adaptive control, no projection, no robust term.
+    #[serde(rename = "ac")]
     Adaptive,
     /// Case 3: robust control with the estimate frozen at β̂(0).
+    #[serde(rename = "rc")]
     Robust,
     /// Case 4: adaptive robust control (the paper's law).
+    #[serde(rename = "arc")]
     Arc,
     /// Computed torque + PD with the plant's true masses (not in the paper: shows that plant
     /// and gait walk).
+    #[serde(rename = "computed_torque")]
     ComputedTorque,
 }
 
 impl ControllerCase {
-    /// Short name ("io_pd", "ac", "rc", "arc", "computed_torque").
+    /// Every case, in the order of the paper (Cases 1–4) and then the exact-model reference.
+    pub const ALL: [ControllerCase; 5] = [
+        Self::IoPd,
+        Self::Adaptive,
+        Self::Robust,
+        Self::Arc,
+        Self::ComputedTorque,
+    ];
+
+    /// Short name ("io_pd", "ac", "rc", "arc", "computed_torque"), equal to the serde name
+    /// (checked by a test).
     #[must_use]
     pub fn name(self) -> &'static str {
         match self {
@@ -54,66 +78,45 @@ impl ControllerCase {
     /// Parses a short name.
     #[must_use]
     pub fn from_name(name: &str) -> Option<Self> {
-        [
-            Self::IoPd,
-            Self::Adaptive,
-            Self::Robust,
-            Self::Arc,
-            Self::ComputedTorque,
-        ]
-        .into_iter()
-        .find(|c| c.name() == name)
+        Self::ALL.into_iter().find(|c| c.name() == name)
     }
 }
 
 /// A controller case with its gains.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
 pub struct ControllerSpec {
     /// Which law.
     pub case: ControllerCase,
     /// Compensator, sliding, robust and adaptation gains, bounds and β̂(0) (MODEL.md §4.2).
     pub gains: ArcGains,
-    /// PD gains of Case 1 and of computed torque (K_p, K_d scalars; poles −10, −10 for 100, 20).
+    /// K_p of Case 1 and of computed torque (scalar · I, 1/s²; poles −10, −10 for 100, 20).
     pub kp: f64,
-    /// Derivative gain.
+    /// K_d of Case 1 and of computed torque (scalar · I, 1/s).
     pub kd: f64,
     /// Optional per-joint torque limit |u_i| ≤ u_max (N·m).
     pub torque_limit: Option<f64>,
 }
 
-impl ControllerSpec {
-    /// The paper's gains for `case`; Case 2 uses K_ξ = 60 I (MODEL.md §4.4).
-    #[must_use]
-    pub fn paper(case: ControllerCase) -> Self {
-        let gains = ArcGains::paper();
-        let gains = if case == ControllerCase::Adaptive {
-            gains.with_k_xi(60.0)
-        } else {
-            gains
-        };
-        Self {
-            case,
-            gains,
-            kp: 100.0,
-            kd: 20.0,
-            torque_limit: None,
-        }
-    }
-}
-
-/// The plant's unmodeled term f̃ (MODEL.md §4.3), a sum of the enabled parts.
-#[derive(Clone, Copy, Debug, PartialEq, Default)]
+/// The plant's unmodeled term f̃ (MODEL.md §4.3), a sum of the enabled parts (the setup's
+/// `uncertainty` section).
+#[derive(Clone, Copy, Debug, PartialEq, Default, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
 pub struct UnmodeledSpec {
     /// The baseline f̃_i = 5 sin(2πt + i) + 4 tanh(q̇_i/0.1) (‖f̃‖ ≤ 27 < h_f).
     pub baseline: bool,
-    /// The robustness-test square wave d_i(t) = A (−1)^⌊t/P⌋: (A, P).
+    /// The robustness-test square wave d_i(t) = A (−1)^⌊t/P⌋ on every joint: [A N·m, P s];
+    /// None: off.
     pub square_wave: Option<(f64, f64)>,
-    /// Smoothed Coulomb + viscous joint friction F_c tanh(q̇/v_s) + b q̇: (F_c, v_s, b).
+    /// Smoothed Coulomb + viscous joint friction F_c tanh(q̇/v_s) + b q̇:
+    /// [F_c N·m, v_s rad/s, b N·m·s/rad]; None: off.
     pub friction: Option<(f64, f64, f64)>,
 }
 
-/// Deterministic sensor noise on the controller's measurements.
-#[derive(Clone, Copy, Debug, PartialEq)]
+/// Deterministic sensor noise on the controller's measurements (a missing key takes the
+/// [`Default`] value: seed 0, period 1 ms, no noise).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(default, deny_unknown_fields)]
 pub struct NoiseSpec {
     /// Seed of the hash-based generator.
     pub seed: u64,
@@ -125,20 +128,45 @@ pub struct NoiseSpec {
     pub sigma_qd: f64,
 }
 
+impl Default for NoiseSpec {
+    fn default() -> Self {
+        Self {
+            seed: 0,
+            period: 1e-3,
+            sigma_q: 0.0,
+            sigma_qd: 0.0,
+        }
+    }
+}
+
+/// The setup's `gait` section: the nominal gait, the stance side of step 1 and the planning
+/// options, in one table. serde cannot deny unknown keys across nested flattened structs;
+/// [`super::setup_tree::read_setup`] rejects them (it checks every key against the default
+/// tree before deserializing).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
+pub struct GaitSetup {
+    /// The nominal task-space gait.
+    #[serde(flatten)]
+    pub spec: NominalGaitSpec,
+    /// Stance leg of step 1.
+    pub first_side: Side,
+    /// Planning options (Bezier degree, phase range, guard arming, mass floor).
+    #[serde(flatten)]
+    pub options: GaitOptions,
+}
+
 /// Everything about one run.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
 pub struct Setup {
     /// The true robot (geometry and masses β).
-    pub plant: BipedParams,
-    /// The nominal task-space gait.
-    pub gait: NominalGaitSpec,
-    /// Planning options (Bezier degree, phase range, guard arming, mass floor).
-    pub gait_options: GaitOptions,
-    /// Stance side of step 1.
-    pub first_side: Side,
+    pub robot: BipedParams,
+    /// The nominal gait, the first stance side and the planning options.
+    pub gait: GaitSetup,
     /// The controller.
     pub controller: ControllerSpec,
     /// The plant's unmodeled term.
+    #[serde(rename = "uncertainty")]
     pub unmodeled: UnmodeledSpec,
     /// Sensor noise (None: exact measurements).
     pub noise: Option<NoiseSpec>,
@@ -149,6 +177,9 @@ pub struct Setup {
 /// Why a setup could not be built (input errors, raised before simulating).
 #[derive(Debug, Error)]
 pub enum SetupError {
+    /// A key of the setup: unknown, wrong type or shape, out of range.
+    #[error(transparent)]
+    Key(#[from] KeyError),
     /// Robot parameters.
     #[error("robot: {0}")]
     Robot(#[from] DynamicsError),
@@ -164,39 +195,22 @@ pub enum SetupError {
 }
 
 impl Setup {
-    /// The paper's Section V for `case`: true masses [0.4, 0.8, 4.8] kg, the gains of
-    /// MODEL.md §4.2, the baseline f̃, 3 steps from 0.2 rad / 0.3 rad/s initial errors.
-    #[must_use]
-    pub fn paper(case: ControllerCase) -> Self {
-        Self {
-            plant: BipedParams::paper(),
-            gait: NominalGaitSpec::default(),
-            gait_options: GaitOptions::default(),
-            first_side: Side::Left,
-            controller: ControllerSpec::paper(case),
-            unmodeled: UnmodeledSpec {
-                baseline: true,
-                ..UnmodeledSpec::default()
-            },
-            noise: None,
-            simulation: SimulationConfig::default(),
-        }
-    }
-
     /// The masses the planner starts from: β̂(0), or the true masses for computed torque.
-    #[must_use]
-    pub fn initial_estimate(&self) -> [f64; 3] {
-        match self.controller.case {
-            ControllerCase::ComputedTorque => self.plant.masses,
-            _ => {
-                let b = &self.controller.gains.beta_hat0;
-                if b.len() == 3 {
-                    [b[0], b[1], b[2]]
-                } else {
-                    self.plant.masses
-                }
-            }
+    ///
+    /// # Errors
+    /// β̂(0) does not have one entry per parameter (3).
+    pub fn initial_estimate(&self) -> Result<[f64; NPARAMS], KeyError> {
+        if self.controller.case == ControllerCase::ComputedTorque {
+            return Ok(self.robot.masses);
         }
+        let b = self.controller.gains.beta_hat0.as_slice();
+        b.try_into().map_err(|_| {
+            KeyError::new(
+                "controller.gains.beta_hat0",
+                KeyProblem::Shape,
+                format!("expected {NPARAMS} values, got {}", b.len()),
+            )
+        })
     }
 
     /// The planned reference gait (step 1 started).
@@ -204,13 +218,13 @@ impl Setup {
     /// # Errors
     /// Invalid gait spec or a planning failure.
     pub fn build_gait(&self) -> Result<Gait, SetupError> {
-        let mut reset = ImpactReset::new(self.plant);
+        let mut reset = ImpactReset::new(self.robot);
         Ok(Gait::new(
-            self.plant,
-            self.gait,
-            self.gait_options,
-            self.first_side,
-            self.initial_estimate(),
+            self.robot,
+            self.gait.spec,
+            self.gait.options,
+            self.gait.first_side,
+            self.initial_estimate()?,
             &mut reset,
         )?)
     }
@@ -220,7 +234,7 @@ impl Setup {
     /// # Errors
     /// Invalid gains.
     pub fn build_controller(&self) -> Result<Box<dyn Controller>, SetupError> {
-        let model = StanceModel::new(self.plant, self.first_side)?;
+        let model = StanceModel::new(self.robot, self.gait.first_side)?;
         let spec = &self.controller;
         let gains = &spec.gains;
         let pd = |beta: &[f64]| {
@@ -233,7 +247,7 @@ impl Setup {
         };
         let law: Box<dyn Controller> = match spec.case {
             ControllerCase::IoPd => Box::new(pd(gains.beta_hat0.as_slice())?),
-            ControllerCase::ComputedTorque => Box::new(pd(&self.plant.masses)?),
+            ControllerCase::ComputedTorque => Box::new(pd(&self.robot.masses)?),
             ControllerCase::Adaptive => Box::new(AdaptiveControl::new(model, gains)?),
             ControllerCase::Robust => Box::new(RobustControl::new(model, gains)?),
             ControllerCase::Arc => Box::new(AdaptiveRobustControl::new(model, gains)?),
@@ -249,6 +263,13 @@ impl Setup {
     /// # Errors
     /// Invalid robot parameters or uncertainty settings.
     pub fn build_plant(&self) -> Result<Plant, SetupError> {
+        let unmodeled = self.build_unmodeled()?;
+        let noise = self.build_noise()?;
+        Ok(Plant::new(self.robot, unmodeled, noise)?)
+    }
+
+    /// The sum of the enabled unmodeled terms (None: none enabled).
+    fn build_unmodeled(&self) -> Result<Option<Box<dyn UnmodeledTerm>>, ControlError> {
         let u = &self.unmodeled;
         let mut terms: Vec<Box<dyn UnmodeledTerm>> = Vec::new();
         if u.baseline {
@@ -262,32 +283,174 @@ impl Setup {
                 NDOF, coulomb, scale, viscous,
             )?));
         }
-        let unmodeled: Option<Box<dyn UnmodeledTerm>> = match terms.len() {
+        Ok(match terms.len() {
             0 => None,
             _ => Some(Box::new(SumOfTerms::new(NDOF, terms)?)),
-        };
-        let noise = match self.noise {
-            None => None,
-            Some(n) => {
-                let mut sigma = [n.sigma_q; 2 * NDOF];
-                sigma[NDOF..].fill(n.sigma_qd);
-                Some(SensorNoise::new(n.seed, n.period, &sigma)?)
-            }
-        };
-        Ok(Plant::new(self.plant, unmodeled, noise)?)
+        })
     }
 
-    /// Checks every input that can be checked without planning the gait: robot, gait spec,
-    /// gains and uncertainty settings, simulation settings.
+    /// The measurement noise (None: exact measurements).
+    fn build_noise(&self) -> Result<Option<SensorNoise>, ControlError> {
+        self.noise
+            .map(|n| {
+                let mut sigma = [n.sigma_q; 2 * NDOF];
+                sigma[NDOF..].fill(n.sigma_qd);
+                SensorNoise::new(n.seed, n.period, &sigma)
+            })
+            .transpose()
+    }
+
+    /// Checks every input that can be checked without planning the gait: robot, gait spec
+    /// and options, gains and uncertainty settings, simulation settings. Every error names
+    /// the key path of the offending value (`controller.gains.phi: …`); a check that
+    /// concerns several keys (A_z Hurwitz) names their section.
     ///
     /// # Errors
-    /// The first invalid input.
+    /// [`SetupError::Key`] for the first invalid input.
     pub fn validate(&self) -> Result<(), SetupError> {
-        self.plant.validate()?;
-        self.gait.validate(&self.plant)?;
-        self.build_controller()?;
-        self.build_plant()?;
-        super::run::validate(&self.simulation)?;
+        let invalid = |path: &str, e: &dyn std::fmt::Display| {
+            KeyError::new(path, KeyProblem::Invalid, e.to_string())
+        };
+        self.robot.validate().map_err(|e| invalid("robot", &e))?;
+        let gait_key = |e: GaitError| match e {
+            GaitError::InvalidSpec {
+                what,
+                requirement,
+                value,
+            } => KeyError::new(
+                format!("gait.{what}"),
+                KeyProblem::Invalid,
+                format!("expected {requirement}, got {value}"),
+            ),
+            other => invalid("gait", &other),
+        };
+        self.gait.spec.validate(&self.robot).map_err(gait_key)?;
+        self.gait.options.validate().map_err(gait_key)?;
+        self.validate_controller()?;
+        self.validate_uncertainty()?;
+        self.build_unmodeled()
+            .map_err(|e| invalid("uncertainty", &e))?;
+        if let Some(n) = &self.noise {
+            const NON_NEGATIVE: &str = "a non-negative number";
+            check_range(
+                "noise.period",
+                n.period,
+                n.period > 0.0,
+                "a positive number",
+            )?;
+            check_range("noise.sigma_q", n.sigma_q, n.sigma_q >= 0.0, NON_NEGATIVE)?;
+            check_range(
+                "noise.sigma_qd",
+                n.sigma_qd,
+                n.sigma_qd >= 0.0,
+                NON_NEGATIVE,
+            )?;
+        }
+        self.build_noise().map_err(|e| invalid("noise", &e))?;
+        self.simulation.validate()?;
+        Ok(())
+    }
+
+    fn validate_controller(&self) -> Result<(), KeyError> {
+        let spec = &self.controller;
+        let g = &spec.gains;
+        for (key, rows, cols, want) in [
+            ("a_c", g.a_c.nrows(), g.a_c.ncols(), NDOF),
+            ("b_c", g.b_c.nrows(), g.b_c.ncols(), NDOF),
+            ("c_c", g.c_c.nrows(), g.c_c.ncols(), NDOF),
+            ("d_c", g.d_c.nrows(), g.d_c.ncols(), NDOF),
+            ("k_xi", g.k_xi.nrows(), g.k_xi.ncols(), NDOF),
+            ("k_s", g.k_s.nrows(), g.k_s.ncols(), NDOF),
+            ("gamma", g.gamma.nrows(), g.gamma.ncols(), NPARAMS),
+        ] {
+            if (rows, cols) != (want, want) {
+                return Err(KeyError::new(
+                    format!("controller.gains.{key}"),
+                    KeyProblem::Shape,
+                    format!("expected a {want}x{want} matrix, got {rows}x{cols}"),
+                ));
+            }
+        }
+        for (key, len) in [
+            ("beta_min", g.beta_min.len()),
+            ("beta_max", g.beta_max.len()),
+            ("eps_beta", g.eps_beta.len()),
+            ("beta_hat0", g.beta_hat0.len()),
+        ] {
+            if len != NPARAMS {
+                return Err(KeyError::new(
+                    format!("controller.gains.{key}"),
+                    KeyProblem::Shape,
+                    format!("expected {NPARAMS} values, got {len}"),
+                ));
+            }
+        }
+        check_range("controller.kp", spec.kp, spec.kp > 0.0, "a positive number")?;
+        check_range("controller.kd", spec.kd, spec.kd > 0.0, "a positive number")?;
+        if let Some(limit) = spec.torque_limit {
+            let path = "controller.torque_limit";
+            check_range(path, limit, limit > 0.0, "a positive number (N·m)")?;
+        }
+        let gain_error = |e: ControlError| match e {
+            ControlError::InvalidGain { what, reason } => {
+                let key = what.to_lowercase();
+                let is_field = serde_json::to_value(g)
+                    .ok()
+                    .and_then(|v| v.get(&key).cloned())
+                    .is_some();
+                if is_field {
+                    KeyError::new(
+                        format!("controller.gains.{key}"),
+                        KeyProblem::Invalid,
+                        reason,
+                    )
+                } else {
+                    KeyError::new(
+                        "controller.gains",
+                        KeyProblem::Invalid,
+                        format!("{what}: {reason}"),
+                    )
+                }
+            }
+            other => KeyError::new("controller", KeyProblem::Invalid, other.to_string()),
+        };
+        g.validate().map_err(gain_error)?;
+        self.build_controller().map(|_| ()).map_err(|e| match e {
+            SetupError::Control(c) => gain_error(c),
+            other => KeyError::new("controller", KeyProblem::Invalid, other.to_string()),
+        })
+    }
+
+    fn validate_uncertainty(&self) -> Result<(), KeyError> {
+        let u = &self.unmodeled;
+        if let Some((amplitude, period)) = u.square_wave {
+            let path = "uncertainty.square_wave";
+            let ok = amplitude >= 0.0;
+            check_range(
+                &format!("{path}[0]"),
+                amplitude,
+                ok,
+                "a non-negative number",
+            )?;
+            check_range(
+                &format!("{path}[1]"),
+                period,
+                period > 0.0,
+                "a positive number",
+            )?;
+        }
+        if let Some((coulomb, scale, viscous)) = u.friction {
+            const NON_NEGATIVE: &str = "a non-negative number";
+            let path = "uncertainty.friction";
+            check_range(&format!("{path}[0]"), coulomb, coulomb >= 0.0, NON_NEGATIVE)?;
+            check_range(
+                &format!("{path}[1]"),
+                scale,
+                scale > 0.0,
+                "a positive number",
+            )?;
+            check_range(&format!("{path}[2]"), viscous, viscous >= 0.0, NON_NEGATIVE)?;
+        }
         Ok(())
     }
 
@@ -299,7 +462,7 @@ impl Setup {
         let mut plant = self.build_plant()?;
         let mut controller = self.build_controller()?;
         let mut gait = self.build_gait()?;
-        let mut reset = ImpactReset::new(self.plant);
+        let mut reset = ImpactReset::new(self.robot);
         Ok(simulate(
             &mut plant,
             controller.as_mut(),
