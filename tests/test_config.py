@@ -53,7 +53,8 @@ def varied() -> SimulationSetup:
 def test_cases_and_outcomes_come_from_rust() -> None:
     assert CASES == ("io_pd", "ac", "rc", "arc", "computed_torque")
     assert arcbiped.CASES == CASES
-    assert OUTCOME_KINDS[0] == "completed" and "model_failure" in OUTCOME_KINDS
+    assert OUTCOME_KINDS[0] == "completed"
+    assert "model_failure" in OUTCOME_KINDS
 
 
 @pytest.mark.parametrize("case", CASES)
@@ -97,7 +98,10 @@ def random_tree(rng: random.Random) -> dict[str, Any]:
     if rng.random() < 0.5:
         tree["controller"]["torque_limit"] = rng.uniform(20.0, 90.0)
     tree["robot"] = {"masses": [rng.uniform(0.3, 0.5), rng.uniform(0.6, 1.0), rng.uniform(4, 6)]}
-    tree["gait"] = {"first_side": rng.choice(["left", "right"]), "strict_checks": rng.random() < 0.5}
+    tree["gait"] = {
+        "first_side": rng.choice(["left", "right"]),
+        "strict_checks": rng.random() < 0.5,
+    }
     if rng.random() < 0.5:
         tree["uncertainty"] = {"square_wave": [rng.uniform(0, 3), rng.uniform(0.2, 1.0)]}
     if rng.random() < 0.5:
@@ -133,9 +137,15 @@ def test_partial_dict_takes_the_paper_values_of_its_case() -> None:
 def test_numpy_values_are_accepted() -> None:
     s = SimulationSetup.from_dict(
         {
-            "controller": {"gains": {"phi": np.float64(12.0), "eps1": np.float32(0.5),
-                                     "k_xi": np.int64(50), "gamma": np.eye(3) * 10.0,
-                                     "beta_hat0": np.array([0.5, 0.9, 5.0])}},
+            "controller": {
+                "gains": {
+                    "phi": np.float64(12.0),
+                    "eps1": np.float32(0.5),
+                    "k_xi": np.int64(50),
+                    "gamma": np.eye(3) * 10.0,
+                    "beta_hat0": np.array([0.5, 0.9, 5.0]),
+                }
+            },
             "simulation": {"steps": np.int32(2), "initial": {"position_error": np.array(0.1)}},
         }
     )
@@ -150,47 +160,104 @@ def test_numpy_values_are_accepted() -> None:
     ("bad", "error", "words"),
     [
         ({"robto": {}}, arcbiped.InvalidParameterError, "robto: unknown key"),
-        ({"controller": {"gains": {"phii": 1.0}}}, arcbiped.InvalidParameterError,
-         "controller.gains.phii: unknown key"),
-        ({"controller": {"gains": {"phi": -1}}}, arcbiped.InvalidParameterError,
-         "controller.gains.phi: must be finite and > 0, got -1"),
-        ({"controller": {"gains": {"k_xi": -1}}}, arcbiped.InvalidParameterError,
-         "controller.gains.k_xi: not positive definite"),
-        ({"controller": {"gains": {"phi": "x"}}}, arcbiped.InvalidParameterError,
-         "controller.gains.phi: expected a number, got 'x'"),
-        ({"controller": {"gains": {"beta_hat0": [1.0, 2.0]}}}, arcbiped.ShapeError,
-         "controller.gains.beta_hat0: expected 3 values, got 2"),
-        ({"controller": {"kd": 0}}, arcbiped.InvalidParameterError,
-         "controller.kd: expected a positive number, got 0"),
-        ({"simulation": {"integrator": {"rtol": -1e-8}}}, arcbiped.InvalidParameterError,
-         "simulation.integrator.rtol: expected a positive number"),
-        ({"simulation": {"initial": {"position_error": [0.1, 0.2]}}}, arcbiped.ShapeError,
-         "simulation.initial.position_error: expected 9 values, got 2"),
-        ({"controller": {"case": "acr"}}, arcbiped.InvalidParameterError,
-         "controller.case: unknown controller case 'acr'"),
-        ({"controller": {"gains": {"k_s": [[1.0] * 9] * 8}}}, arcbiped.ShapeError,
-         "controller.gains.k_s"),
-        ({"simulation": {"integrator": {"method": "rk4"}}}, arcbiped.InvalidParameterError,
-         "simulation.integrator.dt: required"),
-        ({"simulation": {"integrator": {"dt": 1e-4}}}, arcbiped.InvalidParameterError,
-         "simulation.integrator.dt: unknown key"),
-        ({"simulation": {"steps": 2.5}}, arcbiped.InvalidParameterError,
-         "simulation.steps: expected a non-negative integer"),
-        ({"simulation": {"limits": {"scuff_depth": -1}}}, arcbiped.InvalidParameterError,
-         "simulation.limits.scuff_depth"),
-        ({"gait": {"strict_checks": 1}}, arcbiped.InvalidParameterError,
-         "gait.strict_checks: expected true or false"),
-        ({"gait": {"guard_arm_fraction": 1.5}}, arcbiped.InvalidParameterError,
-         "gait.guard_arm_fraction"),
-        ({"uncertainty": {"friction": [0.1, 0.0, 0.0]}}, arcbiped.InvalidParameterError,
-         "uncertainty.friction[1]"),
+        (
+            {"controller": {"gains": {"phii": 1.0}}},
+            arcbiped.InvalidParameterError,
+            "controller.gains.phii: unknown key",
+        ),
+        (
+            {"controller": {"gains": {"phi": -1}}},
+            arcbiped.InvalidParameterError,
+            "controller.gains.phi: must be finite and > 0, got -1",
+        ),
+        (
+            {"controller": {"gains": {"k_xi": -1}}},
+            arcbiped.InvalidParameterError,
+            "controller.gains.k_xi: not positive definite",
+        ),
+        (
+            {"controller": {"gains": {"phi": "x"}}},
+            arcbiped.InvalidParameterError,
+            "controller.gains.phi: expected a number, got 'x'",
+        ),
+        (
+            {"controller": {"gains": {"beta_hat0": [1.0, 2.0]}}},
+            arcbiped.ShapeError,
+            "controller.gains.beta_hat0: expected 3 values, got 2",
+        ),
+        (
+            {"controller": {"kd": 0}},
+            arcbiped.InvalidParameterError,
+            "controller.kd: expected a positive number, got 0",
+        ),
+        (
+            {"simulation": {"integrator": {"rtol": -1e-8}}},
+            arcbiped.InvalidParameterError,
+            "simulation.integrator.rtol: expected a positive number",
+        ),
+        (
+            {"simulation": {"initial": {"position_error": [0.1, 0.2]}}},
+            arcbiped.ShapeError,
+            "simulation.initial.position_error: expected 9 values, got 2",
+        ),
+        (
+            {"controller": {"case": "acr"}},
+            arcbiped.InvalidParameterError,
+            "controller.case: unknown controller case 'acr'",
+        ),
+        (
+            {"controller": {"gains": {"k_s": [[1.0] * 9] * 8}}},
+            arcbiped.ShapeError,
+            "controller.gains.k_s",
+        ),
+        (
+            {"simulation": {"integrator": {"method": "rk4"}}},
+            arcbiped.InvalidParameterError,
+            "simulation.integrator.dt: required",
+        ),
+        (
+            {"simulation": {"integrator": {"dt": 1e-4}}},
+            arcbiped.InvalidParameterError,
+            "simulation.integrator.dt: unknown key",
+        ),
+        (
+            {"simulation": {"steps": 2.5}},
+            arcbiped.InvalidParameterError,
+            "simulation.steps: expected a non-negative integer",
+        ),
+        (
+            {"simulation": {"limits": {"scuff_depth": -1}}},
+            arcbiped.InvalidParameterError,
+            "simulation.limits.scuff_depth",
+        ),
+        (
+            {"gait": {"strict_checks": 1}},
+            arcbiped.InvalidParameterError,
+            "gait.strict_checks: expected true or false",
+        ),
+        (
+            {"gait": {"guard_arm_fraction": 1.5}},
+            arcbiped.InvalidParameterError,
+            "gait.guard_arm_fraction",
+        ),
+        (
+            {"uncertainty": {"friction": [0.1, 0.0, 0.0]}},
+            arcbiped.InvalidParameterError,
+            "uncertainty.friction[1]",
+        ),
         ({"noise": {"seed": -1}}, arcbiped.InvalidParameterError, "noise.seed"),
         ({"noise": {"period": 0}}, arcbiped.InvalidParameterError, "noise.period"),
         ({"robot": {"masses": "heavy"}}, arcbiped.InvalidParameterError, "robot.masses"),
-        ({"controller": {"gains": {"phi": {1, 2}}}}, arcbiped.TypeMismatchError,
-         "controller.gains.phi: expected a number"),
-        ({"controller": {"gains": {"phi": float("nan")}}}, arcbiped.NonFiniteError,
-         "controller.gains.phi: expected a finite number"),
+        (
+            {"controller": {"gains": {"phi": {1, 2}}}},
+            arcbiped.TypeMismatchError,
+            "controller.gains.phi: expected a number",
+        ),
+        (
+            {"controller": {"gains": {"phi": float("nan")}}},
+            arcbiped.NonFiniteError,
+            "controller.gains.phi: expected a finite number",
+        ),
     ],
 )
 def test_strict_errors_name_the_key(bad: dict, error: type[Exception], words: str) -> None:

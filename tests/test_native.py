@@ -65,9 +65,15 @@ PYTHON_NAMES = {
 }
 
 
+#: Name lists read from the native enums.
+NATIVE_LISTS = {"CASES": _native.controller_cases, "OUTCOME_KINDS": _native.outcome_kinds}
+
+
 def test_public_names() -> None:
     for name in arcbiped.__all__:
-        if name in PYTHON_NAMES:
+        if name in NATIVE_LISTS:
+            assert getattr(arcbiped, name) == tuple(NATIVE_LISTS[name]()), name
+        elif name in PYTHON_NAMES:
             assert getattr(arcbiped, name).__module__.startswith("arcbiped."), name
         else:
             assert getattr(arcbiped, name) is getattr(_native, name)

@@ -111,7 +111,9 @@ def test_simulate_many_names_the_bad_index() -> None:
     good = walk_setup(steps=1)
     bad_gains = dataclasses.replace(good.controller.gains, k_xi=-1.0)
     bad = good.replace(controller=ControllerSpec(case="arc", gains=bad_gains))
-    with pytest.raises(arcbiped.InvalidParameterError, match=r"setups\[1\]: controller\.gains\.k_xi") as info:
+    with pytest.raises(
+        arcbiped.InvalidParameterError, match=r"setups\[1\]: controller\.gains\.k_xi"
+    ) as info:
         arcbiped.simulate_many([good, bad])
     assert isinstance(info.value, arcbiped.ArcError)
     with pytest.raises(arcbiped.InvalidParameterError, match=r"setups\[0\]: foo"):

@@ -48,7 +48,9 @@ def test_walk_from_a_config_and_a_failed_walk(tmp_path: Path) -> None:
 def test_walk_case_flag_keeps_the_config_gains(tmp_path: Path) -> None:
     """``--case`` sets only ``controller.case``: every gain of ``--config`` is kept (issue 11)."""
     base = walk_setup(steps=1)
-    gains = dataclasses.replace(base.controller.gains, phi=12.5, k_xi=55.0, beta_hat0=(0.5, 0.9, 5.0))
+    gains = dataclasses.replace(
+        base.controller.gains, phi=12.5, k_xi=55.0, beta_hat0=(0.5, 0.9, 5.0)
+    )
     mine = base.replace(controller=dataclasses.replace(base.controller, gains=gains, kp=90.0))
     cfg = tmp_path / "in.toml"
     mine.to_toml(cfg)

@@ -28,7 +28,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from arcbiped import _native
-from arcbiped.config import GainsSpec, SimulationSetup, paper_setup
+from arcbiped.config import SimulationSetup, paper_setup
 
 __all__ = [
     "Certificate",
@@ -746,15 +746,11 @@ def certify(
 def gains_with(setup: SimulationSetup, omega: float, k_xi: float) -> SimulationSetup:
     """``setup`` with the paper's compensator structure at frequency ω (A_c = 0, B_c = ω² I,
     C_c = I, D_c = 2ω I: double pole at −ω) and K_ξ = k_ξ I (Rust ``gains_with``)."""
-    g: GainsSpec = dataclasses.replace(
-        setup.controller.gains,
-        a_c=0.0,
-        b_c=float(omega) ** 2,
-        c_c=1.0,
-        d_c=2.0 * float(omega),
-        k_xi=float(k_xi),
+    tree = setup.to_dict()
+    tree["controller"]["gains"].update(
+        a_c=0.0, b_c=float(omega) ** 2, c_c=1.0, d_c=2.0 * float(omega), k_xi=float(k_xi)
     )
-    return setup.replace(controller=dataclasses.replace(setup.controller, gains=g))
+    return SimulationSetup.from_dict(tree, validate=False)
 
 
 @dataclass(frozen=True)

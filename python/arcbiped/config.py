@@ -125,9 +125,10 @@ class SimulationSetup(Setup):
         return cast("dict[str, Any]", to_tree(self))
 
     @classmethod
-    def from_dict(cls, d: Mapping[str, Any]) -> SimulationSetup:
+    def from_dict(cls, d: Mapping[str, Any], *, validate: bool = True) -> SimulationSetup:
         """From a (possibly partial) setup dict: missing keys take :func:`paper_setup`'s
-        values for ``controller.case``; everything is checked (ranges included).
+        values for ``controller.case``; everything is checked (ranges too unless
+        ``validate=False``: those are then checked when the setup runs).
 
         :raises InvalidParameterError: unknown key, wrong type, value out of range (the key
             path is named, e.g. ``controller.gains.phi``).
@@ -135,9 +136,11 @@ class SimulationSetup(Setup):
         """
         if not isinstance(d, Mapping):
             raise InvalidParameterError(f"setup: expected a dict, got {type(d).__name__}")
-        tree = _native.normalize_setup(dict(d))
+        tree = _native.normalize_setup(dict(d), validate=validate)
         hints = typing.get_type_hints(Setup)
-        return cls(**{f.name: from_tree(hints[f.name], tree[f.name]) for f in dataclasses.fields(Setup)})
+        return cls(
+            **{f.name: from_tree(hints[f.name], tree[f.name]) for f in dataclasses.fields(Setup)}
+        )
 
     def normalized(self) -> dict[str, Any]:
         """The full explicit dict, checked by the native core (ranges included)."""

@@ -6,7 +6,6 @@ state, f̃ and impact handling, and a metrics table per case.
 
 from __future__ import annotations
 
-import dataclasses
 import os
 from dataclasses import dataclass
 from pathlib import Path
@@ -55,11 +54,9 @@ def case_setups(cfg: CompareConfig) -> dict[str, SimulationSetup]:
         spec = paper_setup(case).controller  # type: ignore[arg-type]
         out[CASE_TITLES.get(case, case)] = base.replace(controller=spec)
     if cfg.ac_extra_k_xi > 0 and "ac" in cfg.cases:
-        spec = paper_setup("ac").controller
-        gains = dataclasses.replace(spec.gains, k_xi=cfg.ac_extra_k_xi)
-        out[f"Case 2 AC (K_ξ = {cfg.ac_extra_k_xi:g} I)"] = base.replace(
-            controller=dataclasses.replace(spec, gains=gains)
-        )
+        tree = {"controller": {"case": "ac", "gains": {"k_xi": cfg.ac_extra_k_xi}}}
+        spec = SimulationSetup.from_dict(tree).controller
+        out[f"Case 2 AC (K_ξ = {cfg.ac_extra_k_xi:g} I)"] = base.replace(controller=spec)
     return out
 
 

@@ -35,7 +35,8 @@ def walk_setup(steps: int = 4, case: ControllerCase = "computed_torque") -> Simu
     """The paper's robot and gait with ``case`` (paper gains), no unmodeled term, starting on
     the reference at s = 0, walking ``steps`` steps."""
     base = paper_setup(case)
-    on_reference = InitialCondition(start_phase=0.0, position_error=0.0, velocity_error=0.0)
+    zeros = tuple(0.0 for _ in base.simulation.initial.position_error)
+    on_reference = InitialCondition(start_phase=0.0, position_error=zeros, velocity_error=zeros)
     return base.replace(
         uncertainty=UncertaintySpec(baseline=False),
         simulation=dataclasses.replace(base.simulation, steps=steps, initial=on_reference),
