@@ -53,7 +53,9 @@ def _scalar_gain(v: Any) -> float:
 
 
 def fake_summary(d: Mapping[str, Any]) -> dict[str, Any]:
-    """Deterministic metrics of one setup dict (the same dict gives the same numbers)."""
+    """Deterministic metrics of one setup dict (the same setup gives the same numbers, in
+    whichever form its dict comes: partial, with a number for a matrix, or normalized)."""
+    d = _config.SimulationSetup.from_dict(d, validate=False).to_dict()
     digest = hashlib.sha256(json.dumps(d, sort_keys=True).encode()).digest()
     u = [_unit(digest, k) for k in range(8)]
     masses = d["robot"]["masses"]

@@ -58,7 +58,8 @@ def test_certify_scan_recertifies_the_nearby_gains(tmp_path: Path) -> None:
     assert recert.omega_c == 120.0
     assert recert.holds
     assert recert.holds_as_printed
-    assert SimulationSetup.from_toml(rec / "config.toml").controller.gains.b_c == 14400.0
+    b_c = SimulationSetup.from_toml(rec / "config.toml").controller.gains.b_c
+    assert b_c == tuple(tuple(14400.0 if i == j else 0.0 for j in range(9)) for i in range(9))
     main_cert = Certificate.from_json((out / "certificate.json").read_text())
     assert main_cert.steps == 2
 

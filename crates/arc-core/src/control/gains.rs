@@ -1,5 +1,5 @@
-//! The gains of the ARC law (MODEL.md §4.1) and their validation. The paper's values for the
-//! biped (Section V, MODEL.md §4.2) are not defined here: arc-core knows no robot; they are
+//! The gains of the ARC law (docs/model.md §4.1) and their validation. The paper's values for the
+//! biped (Section V, docs/model.md §4.2) are not defined here: arc-core knows no robot; they are
 //! biped-dyn's `paper` module. [`ArcGains::paper_uniform`] gives the paper's scalar gains for
 //! any n with a caller-supplied parameter box.
 //!

@@ -1,4 +1,4 @@
-//! The paper's Section V (MODEL.md §4.2–§4.4), the one place its setup values are written:
+//! The paper's Section V (docs/model.md §4.2–§4.4), the one place its setup values are written:
 //! the gains of §4.2 with the biped's parameter box and initial estimate, K_ξ = 60 I for Case 2,
 //! PD gains 100 / 20 (poles −10, −10), the baseline f̃, and everything else at its type's
 //! default (robot [`BipedParams::paper`], gait [`NominalGaitSpec::default`],
@@ -12,14 +12,14 @@ use super::setup::{ControllerCase, ControllerSpec, GaitSetup, Setup, UnmodeledSp
 use crate::gait::{GaitOptions, NominalGaitSpec};
 use crate::{BipedParams, NDOF, Side};
 
-/// Lower corner β_min of the projection box (kg), MODEL.md §4.2.
+/// Lower corner β_min of the projection box (kg), docs/model.md §4.2.
 const BETA_MIN: [f64; 3] = [-1.1, -0.4, -1.2];
 /// Upper corner β_max (kg).
 const BETA_MAX: [f64; 3] = [3.4, 2.3, 16.8];
 /// Initial estimate β̂(0) (kg), the nominal (wrong) masses.
 const BETA_HAT0: [f64; 3] = [2.7, 2.1, 10.8];
 /// K_ξ of the adaptive baseline (Case 2): 60 I, the ARC linear gain K_ξ + K_s inside the
-/// boundary layer (MODEL.md §4.4).
+/// boundary layer (docs/model.md §4.4).
 const ADAPTIVE_K_XI: f64 = 60.0;
 
 /// The paper's ARC gains for the biped, n = 9, p = 3: the scalar gains of
@@ -30,7 +30,7 @@ pub fn paper_gains() -> ArcGains {
 }
 
 impl ControllerSpec {
-    /// The paper's gains for `case`; Case 2 uses K_ξ = 60 I (MODEL.md §4.4).
+    /// The paper's gains for `case`; Case 2 uses K_ξ = 60 I (docs/model.md §4.4).
     #[must_use]
     pub fn paper(case: ControllerCase) -> Self {
         let gains = paper_gains();
@@ -51,7 +51,7 @@ impl ControllerSpec {
 
 impl Setup {
     /// The paper's Section V for `case`: true masses [0.4, 0.8, 4.8] kg, the gains of
-    /// MODEL.md §4.2, the baseline f̃, no noise, 3 steps from 0.2 rad / 0.3 rad/s initial
+    /// docs/model.md §4.2, the baseline f̃, no noise, 3 steps from 0.2 rad / 0.3 rad/s initial
     /// errors, left stance first.
     #[must_use]
     pub fn paper(case: ControllerCase) -> Self {
