@@ -19,7 +19,8 @@ number times the identity; a number for a list means that number in every entry.
 schema with units and docs: ``_native.setup_schema()``.
 
 TOML has no null: optional values that are None are omitted (which means None, the paper's
-value for every optional field).
+value for every optional field). :meth:`SimulationSetup.to_toml` writes a matrix s·I as s and
+a list of equal numbers as one number.
 """
 
 from __future__ import annotations
@@ -94,11 +95,21 @@ CASES: tuple[ControllerCase, ...] = cast(
 OUTCOME_KINDS: tuple[str, ...] = tuple(_native.outcome_kinds())
 
 
-def _without_none(d: Mapping[str, Any]) -> dict[str, Any]:
-    """``d`` with every None value dropped, recursively (TOML has no null; absent = None)."""
-    return {
-        k: _without_none(v) if isinstance(v, Mapping) else v for k, v in d.items() if v is not None
-    }
+def _compact(value: Any) -> Any:
+    """The TOML form of a tree value: None dropped (TOML has no null; absent = None), s·I
+    written as s, a list of equal numbers as that number (the reader expands both back)."""
+    if isinstance(value, Mapping):
+        return {k: _compact(v) for k, v in value.items() if v is not None}
+    if isinstance(value, list) and value and all(isinstance(r, list) for r in value):
+        n, s = len(value), value[0][0] if value[0] else None
+        identity = all(
+            len(r) == n and all(x == (s if i == j else 0.0) for j, x in enumerate(r))
+            for i, r in enumerate(value)
+        )
+        return s if identity and isinstance(s, float) else value
+    if isinstance(value, list) and len(value) > 1 and all(type(x) is float for x in value):
+        return value[0] if all(x == value[0] for x in value) else value
+    return value
 
 
 @dataclass(frozen=True)
@@ -148,7 +159,7 @@ class SimulationSetup(Setup):
 
     def to_toml(self, path: str | os.PathLike[str]) -> None:
         """Writes the setup as TOML, atomically (temporary file + rename)."""
-        write_atomic(Path(path), tomli_w.dumps(_without_none(self.to_dict())).encode())
+        write_atomic(Path(path), tomli_w.dumps(_compact(self.to_dict())).encode())
 
     @classmethod
     def from_toml(cls, path: str | os.PathLike[str]) -> SimulationSetup:
