@@ -16,16 +16,20 @@ __all__ = [
     "Robot",
     "ShapeError",
     "SimulationError",
+    "TypeMismatchError",
     "UrdfError",
     "__version__",
     "certify",
     "check_batch",
     "check_vector",
+    "controller_cases",
     "mirror",
     "normalize_setup",
+    "outcome_kinds",
     "paper_setup",
     "run_summaries",
     "scan_gains",
+    "setup_schema",
     "simulate",
     "simulate_batch",
     "simulate_rapier",
@@ -50,6 +54,8 @@ class NotPositiveDefiniteError(ArcError, ValueError):
 
 class UrdfError(ArcError, ValueError):
     """A URDF cannot be loaded: not XML, invalid, or using what arcbiped does not support."""
+class TypeMismatchError(ArcError, TypeError):
+    """A value has the wrong Python type (e.g. a string where an array or a number is expected)."""
 
 class SimulationError(ArcError):
     """A simulation failed (raised by single, non-batched runs)."""
@@ -250,8 +256,17 @@ class Gait:
 def paper_setup(case: str = "arc") -> dict[str, Any]:
     """Rust's ``Setup::paper(case)`` as the full explicit setup dict."""
 
-def normalize_setup(setup: dict[str, Any]) -> dict[str, Any]:
+def normalize_setup(setup: dict[str, Any], validate: bool = True) -> dict[str, Any]:
     """Reads a setup dict strictly and returns the full explicit dict."""
+
+def setup_schema() -> dict[str, Any]:
+    """The JSON schema of a setup dict, generated from the Rust types."""
+
+def controller_cases() -> list[str]:
+    """The controller case names, in the paper's order."""
+
+def outcome_kinds() -> list[str]:
+    """The outcome kinds of a run: ``"completed"`` and every failure kind."""
 
 def run_summaries(setups: list[dict[str, Any]]) -> list[dict[str, Any]]:
     """Runs many simulations in parallel and returns one metrics dict per run."""
