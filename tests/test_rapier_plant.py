@@ -2,16 +2,19 @@
 contact impacts, a held stance foot) with the controller computing torques from arcbiped's
 model; the result has the same arrays and metrics as the biped-dyn plant plus the plant's own
 record (slip, touchdown impulses next to arcbiped's impact map); its tracking stays close to
-the biped-dyn run; bad plant options are clear errors; fig3 runs on either plant."""
+the biped-dyn run; bad plant options, and settings the plant cannot honour, are clear errors;
+fig3 runs on either plant."""
 
 from __future__ import annotations
 
+import dataclasses
 from pathlib import Path
 
 import numpy as np
 import pytest
 
 import arcbiped
+from arcbiped.config import Rk4, Sampled
 from arcbiped.experiments.fig3 import Fig3Config, run_fig3
 from arcbiped.experiments.plant_comparison import (
     plant_section,
@@ -58,6 +61,23 @@ def test_bad_plant_options() -> None:
         arcbiped.simulate(setup, plant="mujoco")  # type: ignore[arg-type]
     with pytest.raises(arcbiped.InvalidParameterError, match="dt"):
         arcbiped.simulate(setup, plant="rapier", rapier_dt=-1.0)
+
+
+def test_settings_rapier_cannot_honour_are_errors() -> None:
+    """The rapier plant integrates with its own scheme at rapier_dt and samples the controller
+    at whole multiples of it: another integrator or control period is an error naming the
+    setting, raised before anything runs."""
+    setup = arcbiped.paper_setup("arc").with_steps(1)
+    rk4 = setup.replace(simulation=dataclasses.replace(setup.simulation, integrator=Rk4(dt=1e-4)))
+    with pytest.raises(arcbiped.InvalidParameterError, match=r"^simulation\.integrator: "):
+        arcbiped.simulate(rk4, plant="rapier", rapier_dt=DT)
+    sampled = setup.replace(
+        simulation=dataclasses.replace(setup.simulation, timing=Sampled(control_period=1.5 * DT))
+    )
+    with pytest.raises(
+        arcbiped.InvalidParameterError, match=r"^simulation\.timing\.control_period: "
+    ):
+        arcbiped.simulate(sampled, plant="rapier", rapier_dt=DT)
 
 
 def test_fig3_on_rapier(tmp_path: Path) -> None:

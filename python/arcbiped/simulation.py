@@ -215,11 +215,13 @@ class SimulationResult:
     setup: SimulationSetup
     #: The run's metrics, computed in Rust against the true masses (the same numbers
     #: :func:`run_summaries` returns): ``outcome``, ``steps_completed``, ``time_to_threshold``,
-    #: ``settling_time`` (s), ``final_error_inf`` (rad), ``u_peak``, ``u_rms`` (9, N·m),
-    #: ``chattering`` (9, N·m/s: total variation of u per second), ``beta_hat_final`` (3, kg),
-    #: ``beta_error_final`` (kg), ``unmodeled_norm_max``, ``duration`` (s) and ``steps``
-    #: (per step: ``rms_error`` (9, rad), ``final_error_inf``, ``duration``,
-    #: ``planned_duration``, ``error_jump`` and ``rate_error_jump`` (before/after the impact)).
+    #: ``settling_time`` (s), ``final_error_inf`` (rad), ``u_peak`` (9, N·m, over every
+    #: computed instant: each accepted integrator step, not only the recorded rows), ``u_rms``
+    #: (9, N·m), ``chattering`` (9, N·m/s: total variation of u per second on the recorded
+    #: rows), ``beta_hat_final`` (3, kg), ``beta_error_final`` (kg), ``unmodeled_norm_max``,
+    #: ``duration`` (s) and ``steps`` (per step: ``rms_error`` (9, rad), ``final_error_inf``,
+    #: ``duration``, ``planned_duration``, ``error_jump`` and ``rate_error_jump``
+    #: (before/after the impact), ``u_peak`` (9, N·m, over the step's computed instants)).
     metrics: dict[str, Any]
     #: The plant: None for arcbiped's own (biped-dyn) plant; for ``plant="rapier"`` a dict with
     #: ``name``, ``dt``, per-step ``slip``/``sink`` (m) and ``touchdowns`` (rapier's post-impact

@@ -40,6 +40,7 @@ pub fn metrics_dict<'py>(py: Python<'py>, m: &RunMetrics) -> PyResult<Bound<'py,
         sd.set_item("planned_duration", s.planned_duration)?;
         sd.set_item("error_jump", s.error_jump.to_vec())?;
         sd.set_item("rate_error_jump", s.rate_error_jump.to_vec())?;
+        sd.set_item("u_peak", s.u_peak.to_vec())?;
         steps.append(sd)?;
     }
     d.set_item("steps", steps)?;

@@ -2,10 +2,25 @@
 //! [`ContactPlant`]. rapier is the plant only: the controller computes its torques from its
 //! own model (`StanceModel`) and the state mapped from rapier.
 //!
-//! Per rapier step (control at every step, torque held over it; the controller state by
-//! forward Euler, as biped-dyn's `ControlTiming::Sampled`):
+//! The step sequence is biped-dyn's hybrid loop (`biped_dyn::simulation::run_hybrid`: the
+//! eq. (13) reset, the phase to touchdown, the step-too-short check, re-planning from β̂, the
+//! controller's mode and reset, the recording); this module is the contact plant's
+//! [`HybridPlant`]: how one phase runs on rapier and how its impact happens. The setup's
+//! sensor noise, unmodeled term, failure limits, steps and recording period apply as on
+//! biped-dyn's plant. Settings it cannot honour are errors naming them
+//! ([`SimulationSetupError::Unsupported`]): a `simulation.integrator` other than the default
+//! (rapier integrates with its own scheme at its step dt), and a sampled
+//! `simulation.timing.control_period` that is not a whole multiple of dt. Continuous timing
+//! evaluates the controller at every rapier step (its finest time), a sampled period of m·dt
+//! every m steps with the torque and the controller-state derivative held in between (the
+//! samples restart at each step start, as on biped-dyn's plant). Rows are recorded at the
+//! rapier step nearest each `record_period` grid time.
+//!
+//! Per rapier step (torque held over it; the controller state by forward Euler, as
+//! biped-dyn's `ControlTiming::Sampled`):
 //! 1. map rapier's state to (q, q̇) (stance labels), sample the gait, evaluate the controller
-//!    and the setup's unmodeled term f̃ (applied to the plant as −f̃, as in biped-dyn);
+//!    on the noisy measurements and the setup's unmodeled term f̃ (applied to the plant as −f̃,
+//!    as in biped-dyn);
 //! 2. touchdown anticipation: once the guard is armed (`Gait::guard_arm_time`), if the swing
 //!    tip's height extrapolated one step ahead is below 0, the stance hold is released so that
 //!    the impact happens with the old stance foot free (only its unilateral ground contact), as
@@ -20,24 +35,26 @@
 //!    1e-5 s, during which a controller running on would react to the velocity jump with its
 //!    full sliding gain and press the foot into the ground (tried: rate gaps of 0.35–1.5
 //!    rad/s and twice the map's impulse).
-//! 4. the impact complete, the new stance tip is held by a spherical impulse joint, the labels
-//!    switch, `Gait::on_impact` re-plans with the controller's β̂, `set_mode` and
-//!    `reset_at_step_start` are called with the mapped post-impact state.
+//! 4. the impact complete (the phase's touchdown, at that time, with the pre-impact sample of
+//!    the first contact step), the new stance tip is held by a spherical impulse joint and the
+//!    labels switch (the plant's impact); the loop then re-plans from the controller's β̂ at
+//!    the pre-impact sample and resets the controller at the mapped post-impact state.
 //!
 //! The impact comparison evaluates arcbiped's `impact_map` (true masses) at rapier's state at
 //! the start of the first contact step and compares with rapier's mapped state when the contact
 //! has completed the impact (and `impulse_window` steps later), and the landing impulse (from the
 //! momentum balance over the contact steps) with the map's impulse.
 
-use arc_core::control::uncertainty::{
-    BaselineUnmodeled, SmoothFriction, SquareWave, SumOfTerms, UnmodeledTerm,
-};
+use arc_core::control::uncertainty::{SensorNoise, UnmodeledTerm};
 use arc_core::control::{Controller, ReferenceSample};
 use biped_dyn::gait::Gait;
+use biped_dyn::simulation::hybrid_loop::failure;
 use biped_dyn::simulation::{
-    FailureKind, ImpactReset, Outcome, Setup, SimulationFailure, SimulationResult, StepRecord,
+    ControlTiming, FailureKind, HybridPlant, Impact, ImpactReset, IntegratorChoice, LoopObserver,
+    Outcome, Phase, Sample, Setup, SimulationConfig, SimulationResult, SimulationSetupError,
+    Touchdown, measure, run_hybrid,
 };
-use biped_dyn::{ImpactOutcome, NDOF, NPARAMS, Side, impact_map, mode_of};
+use biped_dyn::{ImpactOutcome, NDOF, NPARAMS, Side, impact_map};
 use nalgebra::Vector3;
 use thiserror::Error;
 
@@ -51,8 +68,6 @@ pub struct WalkOptions {
     pub contact: ContactOptions,
     /// Apply the setup's unmodeled term f̃ to the plant (as biped-dyn does). Default true.
     pub unmodeled: bool,
-    /// Record a row every this many rapier steps (plus pre/post-impact rows). Default 10.
-    pub record_every: usize,
     /// Steps after the touchdown over which the hold's impulses and the settled post-impact
     /// rates are also taken. Default 10 (0.1 ms at the default dt = 1e-5 s).
     pub impulse_window: usize,
@@ -71,7 +86,6 @@ impl Default for WalkOptions {
         Self {
             contact: ContactOptions::default(),
             unmodeled: true,
-            record_every: 10,
             impulse_window: 10,
             landing_speed: 1e-2,
             landing_time_max: 1e-3,
@@ -132,7 +146,7 @@ struct Landing {
     qd_d: [f64; NDOF],
     u: [f64; NDOF],
     xc: Vec<f64>,
-    beta: [f64; NPARAMS],
+    beta: Option<[f64; NPARAMS]>,
     f_norm: f64,
     map: ImpactOutcome,
     momentum_before: Vector3<f64>,
@@ -194,334 +208,280 @@ pub enum WalkError {
     /// The plant could not be built.
     #[error("plant: {0}")]
     Plant(#[from] PlantError),
-    /// The unmodeled-term settings.
-    #[error("unmodeled term: {0}")]
-    Control(#[from] arc_core::control::ControlError),
+    /// A simulation setting is invalid or one the contact plant cannot honour (its message
+    /// names the setting's key path).
+    #[error(transparent)]
+    Simulation(#[from] SimulationSetupError),
 }
 
-fn unmodeled_term(setup: &Setup) -> Result<Option<Box<dyn UnmodeledTerm>>, WalkError> {
-    let u = &setup.unmodeled;
-    let mut terms: Vec<Box<dyn UnmodeledTerm>> = Vec::new();
-    if u.baseline {
-        terms.push(Box::new(BaselineUnmodeled::paper(NDOF)));
-    }
-    if let Some((amplitude, period)) = u.square_wave {
-        terms.push(Box::new(SquareWave::new(&[amplitude; NDOF], period)?));
-    }
-    if let Some((coulomb, scale, viscous)) = u.friction {
-        terms.push(Box::new(SmoothFriction::uniform(
-            NDOF, coulomb, scale, viscous,
-        )?));
-    }
-    Ok(match terms.len() {
-        0 => None,
-        _ => Some(Box::new(SumOfTerms::new(NDOF, terms)?)),
-    })
+/// The contact plant as a [`HybridPlant`] (module doc), with what only a contact plant
+/// measures.
+struct ContactWalk<'s> {
+    plant: ContactPlant,
+    setup: &'s Setup,
+    options: WalkOptions,
+    unmodeled: Option<Box<dyn UnmodeledTerm>>,
+    noise: Option<SensorNoise>,
+    /// The extra measurements, returned with the result.
+    out: WalkResult,
+    /// The touchdown record still collecting its window: (index, steps left).
+    window: Option<(usize, usize)>,
+    /// The impact the last phase ended with, until the plant applies it.
+    landing: Option<Landing>,
+    /// The swing tip's height one rapier step ago (m), for the touchdown anticipation.
+    z_prev: f64,
+    /// The stance foot's largest slip and sink from its anchor in this step (m).
+    slip: f64,
+    sink: f64,
 }
 
-/// The recorded rows.
-struct Log {
-    r: SimulationResult,
+/// The closed loop evaluated at one rapier instant.
+struct Evaluation {
+    q_d: [f64; NDOF],
+    qd_d: [f64; NDOF],
+    qdd_d: [f64; NDOF],
+    f: [f64; NDOF],
 }
 
-struct Row<'a> {
-    t: f64,
-    q: &'a [f64; NDOF],
-    qd: &'a [f64; NDOF],
-    q_d: &'a [f64; NDOF],
-    qd_d: &'a [f64; NDOF],
-    u: &'a [f64; NDOF],
-    xc: &'a [f64],
-    beta: [f64; NPARAMS],
-    f_norm: f64,
-    side: Side,
-    step: usize,
-}
-
-impl Log {
-    fn push(&mut self, row: &Row<'_>) {
-        let r = &mut self.r;
-        r.t.push(row.t);
-        r.q.extend_from_slice(row.q);
-        r.qd.extend_from_slice(row.qd);
-        r.q_des.extend_from_slice(row.q_d);
-        r.qd_des.extend_from_slice(row.qd_d);
-        r.u.extend_from_slice(row.u);
-        r.controller_state.extend_from_slice(row.xc);
-        r.beta_hat.extend_from_slice(&row.beta);
-        r.unmodeled_norm.push(row.f_norm);
-        r.side.push(row.side);
-        r.step.push(row.step);
-    }
-}
-
-fn fail(
-    kind: FailureKind,
-    t: f64,
-    step: usize,
-    q: [f64; NDOF],
-    qd: [f64; NDOF],
-    msg: String,
-) -> Outcome {
-    Outcome::Failed(SimulationFailure {
-        kind,
-        t,
-        step,
-        q,
-        qd,
-        message: msg,
-    })
-}
-
-/// Runs `setup`'s controller, gait and initial condition on the rapier contact plant for
-/// `setup.simulation.steps` steps (module doc). Physical failures end the run and are its
-/// outcome (fell: stance hip below `limits.min_hip_height`; step too long; step too short;
-/// diverged or a model failure).
-///
-/// # Errors
-/// Only input errors (setup, plant options).
-#[allow(
-    clippy::too_many_lines,
-    reason = "the step loop reads best as one sequence, as biped-dyn's simulate"
-)]
-pub fn walk_on_rapier(setup: &Setup, options: &WalkOptions) -> Result<WalkResult, WalkError> {
-    let dt = options.contact.dt;
-    let mut plant = ContactPlant::new(setup.plant, options.contact)?;
-    let mut controller = setup.build_controller()?;
-    let mut gait: Gait = setup.build_gait()?;
-    let mut reset = ImpactReset::new(setup.plant);
-    let mut unmodeled = if options.unmodeled {
-        unmodeled_term(setup)?
-    } else {
-        None
-    };
-    let ctrl_len = controller.state_len();
-    let mut log = Log {
-        r: SimulationResult::empty(
-            ctrl_len,
-            format!(
-                "rapier3d-f64 contact plant, dt={dt:e} s, {} substep(s), {} PGS iterations",
-                options.contact.substeps, options.contact.pgs_iterations
-            ),
-        ),
-    };
-    let mut out = WalkResult {
-        result: log.r.clone(),
-        touchdowns: Vec::new(),
-        slip: Vec::new(),
-        sink: Vec::new(),
-        missed_anticipations: 0,
-        scuff_impulse_max: 0.0,
-        rapier_steps: 0,
-    };
-    let config = &setup.simulation;
-    let period = gait.period();
-    let mut t = gait.planned_step_start() + config.initial.start_phase * period;
-    let (mut q_d, mut qd_d, mut qdd_d) = ([0.0; NDOF], [0.0; NDOF], [0.0; NDOF]);
-    let outcome = 'run: {
-        if let Err(e) = gait.sample(t, &mut q_d, &mut qd_d, &mut qdd_d) {
-            break 'run fail(FailureKind::ModelFailure, t, 1, q_d, qd_d, e.to_string());
+/// Controller evaluations per control sample: 1 for continuous timing (every rapier step),
+/// m for a sampled period m·dt (`None` if the period is not a whole multiple of dt).
+fn steps_per_sample(timing: ControlTiming, dt: f64) -> Option<usize> {
+    match timing {
+        ControlTiming::Continuous => Some(1),
+        ControlTiming::Sampled { period } => {
+            let m = (period / dt).round();
+            let whole = m >= 1.0 && (period / dt - m).abs() <= 1e-9 * m;
+            whole.then_some(m as usize)
         }
-        let q0: [f64; NDOF] = std::array::from_fn(|i| q_d[i] + config.initial.position_error[i]);
-        let qd0: [f64; NDOF] = std::array::from_fn(|i| qd_d[i] + config.initial.velocity_error[i]);
-        if let Err(e) = plant.set_state(gait.side(), &q0, &qd0, &Vector3::zeros()) {
-            break 'run fail(FailureKind::ModelFailure, t, 1, q0, qd0, e.to_string());
-        }
-        let mut xc = vec![0.0; ctrl_len];
-        let mut xdot = vec![0.0; ctrl_len];
-        controller.initial_state(&mut xc);
-        let mut u = [0.0; NDOF];
-        let mut f = [0.0; NDOF];
-        let mut beta = [f64::NAN; NPARAMS];
-        let start_step = |controller: &mut Box<dyn Controller>,
-                          gait: &Gait,
-                          t: f64,
-                          q: &[f64; NDOF],
-                          qd: &[f64; NDOF],
-                          xc: &mut [f64]|
-         -> Result<(), String> {
-            let (mut a, mut b, mut c) = ([0.0; NDOF], [0.0; NDOF], [0.0; NDOF]);
-            gait.sample(t, &mut a, &mut b, &mut c)
-                .map_err(|e| e.to_string())?;
-            controller
-                .set_mode(mode_of(gait.side()))
-                .map_err(|e| e.to_string())?;
-            let reference = ReferenceSample {
-                q: &a,
-                qd: &b,
-                qdd: &c,
-            };
-            controller
-                .reset_at_step_start(t, q, qd, &reference, xc)
-                .map_err(|e| e.to_string())
+    }
+}
+
+impl ContactWalk<'_> {
+    /// The reference at t and the plant's unmodeled term at (t, q, q̇).
+    fn reference_and_unmodeled(
+        &mut self,
+        gait: &Gait,
+        t: f64,
+        q: &[f64; NDOF],
+        qd: &[f64; NDOF],
+    ) -> Result<Evaluation, String> {
+        let mut e = Evaluation {
+            q_d: [0.0; NDOF],
+            qd_d: [0.0; NDOF],
+            qdd_d: [0.0; NDOF],
+            f: [0.0; NDOF],
         };
-        if let Err(e) = start_step(&mut controller, &gait, t, &q0, &qd0, &mut xc) {
-            break 'run fail(FailureKind::ModelFailure, t, 1, q0, qd0, e);
+        gait.sample(t, &mut e.q_d, &mut e.qd_d, &mut e.qdd_d)
+            .map_err(|err| err.to_string())?;
+        if let Some(term) = &mut self.unmodeled {
+            term.eval(t, q, qd, &mut e.f)
+                .map_err(|err| err.to_string())?;
         }
-        let mut k = 1;
-        let mut step_start = t;
-        let mut n_step = 0usize;
-        let mut z_prev = plant.foot_position(gait.side().other()).z;
-        let (mut slip, mut sink) = (0.0_f64, 0.0_f64);
-        // pending window after an impact: (record index, steps left)
-        let mut window: Option<(usize, usize)> = None;
-        let mut landing: Option<Landing> = None;
-        let mut post_row = false;
+        Ok(e)
+    }
+
+    /// The controller's torque and state derivative from the measurements at t.
+    #[allow(
+        clippy::too_many_arguments,
+        reason = "the controller's full input, named"
+    )]
+    fn control(
+        &self,
+        controller: &mut dyn Controller,
+        e: &Evaluation,
+        t: f64,
+        q: &[f64; NDOF],
+        qd: &[f64; NDOF],
+        xc: &[f64],
+        u: &mut [f64; NDOF],
+        xdot: &mut [f64],
+    ) -> Result<(), String> {
+        let mut measured = [0.0; 2 * NDOF];
+        measure(self.noise.as_ref(), t, q, qd, &mut measured).map_err(|err| err.to_string())?;
+        let reference = ReferenceSample {
+            q: &e.q_d,
+            qd: &e.qd_d,
+            qdd: &e.qdd_d,
+        };
+        let (q_m, qd_m) = measured.split_at(NDOF);
+        controller
+            .torque(t, q_m, qd_m, &reference, xc, u, xdot)
+            .map_err(|err| err.to_string())
+    }
+
+    /// The rapier steps of one phase up to its touchdown; with `until_window_done` (after the
+    /// last impact) only until the window of the last touchdown is complete (None).
+    #[allow(
+        clippy::too_many_lines,
+        reason = "one rapier step reads best as one sequence"
+    )]
+    fn steps(
+        &mut self,
+        phase: Phase<'_>,
+        until_window_done: bool,
+    ) -> Result<Option<Touchdown>, Outcome> {
+        let Phase {
+            step: k,
+            mut t,
+            xc,
+            controller,
+            gait,
+            config,
+            recording,
+            ..
+        } = phase;
+        let dt = self.options.contact.dt;
+        let per_sample = steps_per_sample(config.timing, dt).unwrap_or(1);
+        let record_period = config.record_period;
+        let next_grid = |after: f64| ((after / record_period).floor() + 1.0) * record_period;
+        let mut next_record = next_grid(t + 0.5 * dt);
+        let mut u = [0.0; NDOF];
+        let mut xdot = vec![0.0; xc.len()];
+        let mut since_sample = 0_usize;
         loop {
-            // after the last impact: the post-impact row and the impulse window, then stop
-            if k > config.steps && window.is_none() && !post_row {
-                break 'run Outcome::Completed;
+            if until_window_done && self.window.is_none() {
+                return Ok(None);
             }
-            let side = plant.stance();
-            let (q, qd) = match plant.state() {
-                Ok(s) => s,
-                Err(e) => break 'run fail(FailureKind::Diverged, t, k, q_d, qd_d, e.to_string()),
-            };
-            if let Err(e) = gait.sample(t, &mut q_d, &mut qd_d, &mut qdd_d) {
-                break 'run fail(FailureKind::StepTooLong, t, k, q, qd, e.to_string());
-            }
-            let reference = ReferenceSample {
-                q: &q_d,
-                qd: &qd_d,
-                qdd: &qdd_d,
-            };
-            if let Some(l) = &landing {
-                // an impact in progress: the controller's output and state are held until the
-                // contact has completed it, so that the controller meets the
-                // impact as one instant, as in the paper's model
-                u = l.u;
-                xdot.fill(0.0);
-            } else if let Err(e) = controller.torque(t, &q, &qd, &reference, &xc, &mut u, &mut xdot)
-            {
-                break 'run fail(FailureKind::ModelFailure, t, k, q, qd, e.to_string());
-            }
-            if !controller.parameter_estimate(&xc, &mut beta) {
-                beta = [f64::NAN; NPARAMS];
-            }
-            match &mut unmodeled {
-                Some(term) => {
-                    if let Err(e) = term.eval(t, &q, &qd, &mut f) {
-                        break 'run fail(FailureKind::ModelFailure, t, k, q, qd, e.to_string());
-                    }
-                }
-                None => f = [0.0; NDOF],
-            }
-            let f_norm = f.iter().map(|x| x * x).sum::<f64>().sqrt();
-            if n_step % options.record_every == 0 || post_row {
-                log.push(&Row {
-                    t,
-                    q: &q,
-                    qd: &qd,
-                    q_d: &q_d,
-                    qd_d: &qd_d,
-                    u: &u,
-                    xc: &xc,
-                    beta,
-                    f_norm,
-                    side,
-                    step: k,
-                });
-                post_row = false;
-            }
-            // stance-foot slip against its hold anchor
-            if let Some((held, anchor)) = plant.held() {
-                if held == side {
-                    let d = plant.foot_position(side) - anchor;
-                    slip = slip.max(d.xy().norm());
-                    sink = sink.max(d.z.abs());
-                }
-            }
-            let hip = plant.hip_position(side).z - plant.foot_position(side).z;
-            if hip < config.limits.min_hip_height {
-                break 'run fail(
-                    FailureKind::Fell,
+            let side = self.plant.stance();
+            let (q, qd) = self.plant.state().map_err(|e| {
+                failure(
+                    FailureKind::Diverged,
                     t,
                     k,
-                    q,
-                    qd,
-                    format!("stance hip at {hip:.3} m"),
-                );
-            }
-            let tau: [f64; NDOF] = std::array::from_fn(|i| u[i] - f[i]);
-            let swing = side.other();
-            let z_sw = plant.foot_position(swing).z;
-            let armed = t >= gait.guard_arm_time();
-            let anticipate = armed && 2.0 * z_sw - z_prev < 0.0;
-            // what an impact beginning in this step needs from its start: the landing foot's
-            // velocity, the robot's momentum and the controller state
-            let pre_contact = (anticipate && landing.is_none()).then(|| {
-                (
-                    plant.foot_velocity(swing),
-                    plant.linear_momentum(),
-                    xc.clone(),
+                    &[0.0; NDOF],
+                    &[0.0; NDOF],
+                    e.to_string(),
                 )
-            });
-            let old_anchor = plant.held();
-            if anticipate {
-                plant.release();
+            })?;
+            let e = self
+                .reference_and_unmodeled(gait, t, &q, &qd)
+                .map_err(|m| failure(FailureKind::StepTooLong, t, k, &q, &qd, m))?;
+            if let Some(l) = &self.landing {
+                // an impact in progress: the controller's output and state are held until the
+                // contact has completed it, so that the controller meets the impact as one
+                // instant, as in the paper's model
+                u = l.u;
+                xdot.fill(0.0);
+            } else if since_sample % per_sample == 0 {
+                self.control(controller, &e, t, &q, &qd, xc, &mut u, &mut xdot)
+                    .map_err(|m| failure(FailureKind::ModelFailure, t, k, &q, &qd, m))?;
             }
-            for (i, x) in xc.iter_mut().enumerate() {
-                *x += dt * xdot[i];
+            since_sample += 1;
+            let mut b = [0.0; NPARAMS];
+            let beta = controller.parameter_estimate(xc, &mut b).then_some(b);
+            let f_norm = e.f.iter().map(|x| x * x).sum::<f64>().sqrt();
+            let sample = || Sample {
+                t,
+                q,
+                qd,
+                q_d: e.q_d,
+                qd_d: e.qd_d,
+                u,
+                xc: xc.to_vec(),
+                beta,
+                f_norm,
+            };
+            if t + 0.5 * dt >= next_record {
+                recording.push(&sample(), side, k);
+                while next_record <= t + 0.5 * dt {
+                    next_record += record_period;
+                }
+            } else {
+                recording.extreme(k, &u, f_norm);
             }
-            if let Err(e) = plant.step(&tau) {
-                break 'run fail(FailureKind::Diverged, t, k, q, qd, e.to_string());
-            }
-            t += dt;
-            n_step += 1;
-            out.rapier_steps += 1;
-            let impulse_sw = plant.contact_impulse(swing);
-            if !armed {
-                out.scuff_impulse_max = out.scuff_impulse_max.max(impulse_sw.norm());
-            }
-            // the window of the previous impact
-            if let Some((idx, left)) = window {
-                let rec = &mut out.touchdowns[idx];
-                rec.impulse_window += plant.contact_impulse(side)
-                    + plant.hold_impulse().unwrap_or_else(Vector3::zeros);
-                if left == 1 {
-                    if let Ok((_, qd_w)) = plant.state() {
-                        rec.qd_plus_window = qd_w;
-                    }
-                    window = None;
-                } else {
-                    window = Some((idx, left - 1));
+            // stance-foot slip against its hold anchor
+            if let Some((held, anchor)) = self.plant.held() {
+                if held == side {
+                    let d = self.plant.foot_position(side) - anchor;
+                    self.slip = self.slip.max(d.xy().norm());
+                    self.sink = self.sink.max(d.z.abs());
                 }
             }
-            z_prev = z_sw;
-            if let Some(l) = landing.as_mut() {
+            let hip = self.plant.hip_position(side).z - self.plant.foot_position(side).z;
+            if hip < config.limits.min_hip_height {
+                let message = format!("stance hip at {hip:.3} m");
+                return Err(failure(FailureKind::Fell, t, k, &q, &qd, message));
+            }
+            let tau: [f64; NDOF] = std::array::from_fn(|i| u[i] - e.f[i]);
+            let swing = side.other();
+            let z_sw = self.plant.foot_position(swing).z;
+            let armed = t >= gait.guard_arm_time();
+            if !armed && z_sw < -config.limits.scuff_depth {
+                let message = format!(
+                    "swing foot {} m below the ground before the guard armed",
+                    config.limits.scuff_depth
+                );
+                return Err(failure(FailureKind::Scuffed, t, k, &q, &qd, message));
+            }
+            let anticipate = !until_window_done && armed && 2.0 * z_sw - self.z_prev < 0.0;
+            // what an impact beginning in this step needs from its start: the landing foot's
+            // velocity, the robot's momentum and the controller state
+            let pre_contact = (anticipate && self.landing.is_none()).then(|| {
+                (
+                    self.plant.foot_velocity(swing),
+                    self.plant.linear_momentum(),
+                    xc.to_vec(),
+                )
+            });
+            let old_anchor = self.plant.held();
+            if anticipate {
+                self.plant.release();
+            }
+            for (x, d) in xc.iter_mut().zip(&xdot) {
+                *x += dt * d;
+            }
+            self.plant
+                .step(&tau)
+                .map_err(|err| failure(FailureKind::Diverged, t, k, &q, &qd, err.to_string()))?;
+            t += dt;
+            self.out.rapier_steps += 1;
+            let impulse_sw = self.plant.contact_impulse(swing);
+            if !armed {
+                self.out.scuff_impulse_max = self.out.scuff_impulse_max.max(impulse_sw.norm());
+            }
+            // the window of the previous impact
+            if let Some((idx, left)) = self.window {
+                let rec = &mut self.out.touchdowns[idx];
+                rec.impulse_window += self.plant.contact_impulse(side)
+                    + self.plant.hold_impulse().unwrap_or_else(Vector3::zeros);
+                if left == 1 {
+                    if let Ok((_, qd_w)) = self.plant.state() {
+                        rec.qd_plus_window = qd_w;
+                    }
+                    self.window = None;
+                } else {
+                    self.window = Some((idx, left - 1));
+                }
+            }
+            self.z_prev = z_sw;
+            if let Some(l) = self.landing.as_mut() {
                 l.normal_impulse += impulse_sw;
-                l.old_foot_impulse += plant.contact_impulse(side);
+                l.old_foot_impulse += self.plant.contact_impulse(side);
                 l.steps += 1;
             } else {
                 let Some((velocity_before, momentum_before, xc_before)) = pre_contact else {
                     continue;
                 };
                 if impulse_sw.z <= 0.0 {
-                    out.missed_anticipations += 1;
+                    self.out.missed_anticipations += 1;
                     if let Some((held, _)) = old_anchor {
                         // re-hold the old foot where it is (it stayed on the ground while
                         // released)
-                        if let Err(e) = plant.hold(held) {
-                            break 'run fail(FailureKind::ModelFailure, t, k, q, qd, e.to_string());
-                        }
+                        self.plant.hold(held).map_err(|err| {
+                            failure(FailureKind::ModelFailure, t, k, &q, &qd, err.to_string())
+                        })?;
                     }
                     continue;
                 }
                 // first contact step of a touchdown on rapier
-                if let Some(why) = config.limits.step_too_short(&gait, k, step_start, t) {
-                    break 'run fail(FailureKind::StepTooShort, t, k, q, qd, why);
-                }
-                let map = match impact_map(&setup.plant, side, &q, &qd) {
-                    Ok(m) => m,
-                    Err(e) => {
-                        break 'run fail(FailureKind::ModelFailure, t, k, q, qd, e.to_string());
-                    }
-                };
-                landing = Some(Landing {
+                let map = impact_map(&self.setup.plant, side, &q, &qd).map_err(|err| {
+                    failure(FailureKind::ModelFailure, t, k, &q, &qd, err.to_string())
+                })?;
+                self.landing = Some(Landing {
                     q,
                     qd,
-                    q_d,
-                    qd_d,
+                    q_d: e.q_d,
+                    qd_d: e.qd_d,
                     u,
                     xc: xc_before,
                     beta,
@@ -529,118 +489,277 @@ pub fn walk_on_rapier(setup: &Setup, options: &WalkOptions) -> Result<WalkResult
                     map,
                     momentum_before,
                     normal_impulse: impulse_sw,
-                    old_foot_impulse: plant.contact_impulse(side),
+                    old_foot_impulse: self.plant.contact_impulse(side),
                     steps: 1,
                     velocity_before,
                 });
             }
             // the contact has completed the impact once the foot's contact point no longer
             // approaches the ground and does not slide
-            let landing_v1 = plant.foot_velocity(swing);
-            let contact_velocity = plant.foot_contact_velocity(swing);
-            let at_rest = contact_velocity.z >= -options.landing_speed
-                && contact_velocity.xy().norm() <= options.landing_speed;
+            let contact_velocity = self.plant.foot_contact_velocity(swing);
+            let at_rest = contact_velocity.z >= -self.options.landing_speed
+                && contact_velocity.xy().norm() <= self.options.landing_speed;
             // or once the contact has stopped pushing (the foot left the ground again)
             let released = impulse_sw.z <= 0.0;
-            let Some(l) = landing.take_if(|l| {
-                at_rest || released || l.steps as f64 * dt >= options.landing_time_max
-            }) else {
-                continue;
-            };
-            let old_foot_vz = plant.foot_velocity(side).z;
-            let contact_duration = l.steps as f64 * dt;
-            let mass = setup.plant.total_mass();
-            // Δp = J_landing + J_old + (0, 0, −m g)·duration
-            let contact_impulse = plant.linear_momentum() - l.momentum_before - l.old_foot_impulse
-                + Vector3::new(0.0, 0.0, mass * setup.plant.gravity * contact_duration);
-            if let Err(e) = plant.hold(swing) {
-                break 'run fail(FailureKind::ModelFailure, t, k, q, qd, e.to_string());
+            let Some(l) = &self.landing else { continue };
+            if at_rest || released || l.steps as f64 * dt >= self.options.landing_time_max {
+                // the pre-impact sample (state, torque and controller at the start of the
+                // first contact step), at the time the impact is complete
+                let pre = Sample {
+                    t,
+                    q: l.q,
+                    qd: l.qd,
+                    q_d: l.q_d,
+                    qd_d: l.qd_d,
+                    u: l.u,
+                    xc: l.xc.clone(),
+                    beta: l.beta,
+                    f_norm: l.f_norm,
+                };
+                return Ok(Some(Touchdown { pre }));
             }
-            plant.set_stance(swing);
-            let (q_plus, qd_plus) = match plant.state() {
-                Ok(s) => s,
-                Err(e) => break 'run fail(FailureKind::Diverged, t, k, q, qd, e.to_string()),
-            };
-            let beta_hat = if beta.iter().all(|b| b.is_finite()) {
-                beta
-            } else {
-                setup.plant.masses
-            };
-            let planned_start = gait.planned_step_start();
-            let replan = match gait.on_impact(t, side, beta_hat, &mut reset) {
-                Ok(r) => r.mass_floored.iter().any(|x| *x),
-                Err(e) => break 'run fail(FailureKind::ModelFailure, t, k, q, qd, e.to_string()),
-            };
-            // the pre-impact row (state, torque and controller at the start of the first
-            // contact step), at the time the impact is complete
-            log.push(&Row {
-                t,
-                q: &l.q,
-                qd: &l.qd,
-                q_d: &l.q_d,
-                qd_d: &l.qd_d,
-                u: &l.u,
-                xc: &l.xc,
-                beta: l.beta,
-                f_norm: l.f_norm,
-                side,
-                step: k,
-            });
-            out.touchdowns.push(TouchdownRecord {
-                step: k,
-                side,
-                t,
-                q_minus: l.q,
-                qd_minus: l.qd,
-                qd_plus,
-                qd_plus_window: qd_plus,
-                map: l.map,
-                contact_steps: l.steps,
-                contact_impulse,
-                contact_normal_impulse: l.normal_impulse,
-                old_foot_impulse: l.old_foot_impulse,
-                impulse_window: contact_impulse,
-                weight_impulse_window: mass
-                    * setup.plant.gravity
-                    * dt
-                    * (l.steps + options.impulse_window) as f64,
-                old_foot_vertical_velocity: old_foot_vz,
-                landing_velocity: [l.velocity_before, landing_v1],
-            });
-            window = Some((out.touchdowns.len() - 1, options.impulse_window));
-            log.r.steps.push(StepRecord {
-                index: k,
-                side,
-                start: step_start,
-                planned_start,
-                end: t,
-                planned_end: gait.planned_step_start(),
-                q_minus: l.q,
-                qd_minus: l.qd,
-                q_plus,
-                qd_plus,
-                impulse: contact_impulse.into(),
-                friction_ratio: contact_impulse.xy().norm() / contact_impulse.z,
-                old_foot_vertical_velocity: old_foot_vz,
-                touchdown_velocity: l.velocity_before.into(),
-                kinetic_energy: [l.map.kinetic_energy_before, f64::NAN],
-                beta_hat,
-                planning_mass_floored: replan,
-            });
-            out.slip.push(slip);
-            out.sink.push(sink);
-            slip = 0.0;
-            sink = 0.0;
-            if let Err(e) = start_step(&mut controller, &gait, t, &q_plus, &qd_plus, &mut xc) {
-                break 'run fail(FailureKind::ModelFailure, t, k, q_plus, qd_plus, e);
-            }
-            z_prev = plant.foot_position(swing.other()).z;
-            step_start = t;
-            k += 1;
-            post_row = true;
         }
+    }
+}
+
+impl HybridPlant for ContactWalk<'_> {
+    fn describe(&self, _config: &SimulationConfig) -> String {
+        let c = &self.options.contact;
+        format!(
+            "rapier3d-f64 contact plant, dt={:e} s, {} substep(s), {} PGS iterations",
+            c.dt, c.substeps, c.pgs_iterations
+        )
+    }
+
+    fn check(&self, config: &SimulationConfig) -> Result<(), SimulationSetupError> {
+        let dt = self.options.contact.dt;
+        if config.integrator != IntegratorChoice::default() {
+            return Err(SimulationSetupError::Unsupported {
+                key: "simulation.integrator",
+                reason: format!(
+                    "the rapier plant integrates with rapier's own scheme at its step \
+                     dt = {dt:e} s, not with {}; leave the integrator at its default",
+                    config.integrator.describe()
+                ),
+            });
+        }
+        if let ControlTiming::Sampled { period } = config.timing {
+            if steps_per_sample(config.timing, dt).is_none() {
+                return Err(SimulationSetupError::Unsupported {
+                    key: "simulation.timing.control_period",
+                    reason: format!(
+                        "the rapier plant samples the controller at whole multiples of its \
+                         step dt = {dt:e} s, got {period:e} s"
+                    ),
+                });
+            }
+        }
+        Ok(())
+    }
+
+    fn true_masses(&self) -> [f64; NPARAMS] {
+        self.setup.plant.masses
+    }
+
+    fn start(
+        &mut self,
+        _t: f64,
+        side: Side,
+        q: &[f64; NDOF],
+        qd: &[f64; NDOF],
+    ) -> Result<(), String> {
+        self.plant
+            .set_state(side, q, qd, &Vector3::zeros())
+            .map_err(|e| e.to_string())?;
+        self.z_prev = self.plant.foot_position(side.other()).z;
+        Ok(())
+    }
+
+    fn sample(
+        &mut self,
+        controller: &mut dyn Controller,
+        gait: &Gait,
+        t: f64,
+        q: &[f64; NDOF],
+        qd: &[f64; NDOF],
+        xc: &[f64],
+    ) -> Result<Sample, String> {
+        let e = self.reference_and_unmodeled(gait, t, q, qd)?;
+        let mut u = [0.0; NDOF];
+        let mut xdot = vec![0.0; xc.len()];
+        self.control(controller, &e, t, q, qd, xc, &mut u, &mut xdot)?;
+        let mut b = [0.0; NPARAMS];
+        Ok(Sample {
+            t,
+            q: *q,
+            qd: *qd,
+            q_d: e.q_d,
+            qd_d: e.qd_d,
+            u,
+            xc: xc.to_vec(),
+            beta: controller.parameter_estimate(xc, &mut b).then_some(b),
+            f_norm: e.f.iter().map(|x| x * x).sum::<f64>().sqrt(),
+        })
+    }
+
+    fn run_phase(&mut self, phase: Phase<'_>) -> Result<Touchdown, Outcome> {
+        let (t, step) = (phase.t, phase.step);
+        self.steps(phase, false)?.ok_or_else(|| {
+            let message = "the phase ended without a touchdown";
+            failure(
+                FailureKind::ModelFailure,
+                t,
+                step,
+                &[0.0; NDOF],
+                &[0.0; NDOF],
+                message,
+            )
+        })
+    }
+
+    fn impact(
+        &mut self,
+        step: usize,
+        side: Side,
+        touchdown: &Touchdown,
+    ) -> Result<Impact, Outcome> {
+        let pre = &touchdown.pre;
+        let t = pre.t;
+        let Some(l) = self.landing.take() else {
+            let message = "impact without a touchdown in progress";
+            return Err(failure(
+                FailureKind::ModelFailure,
+                t,
+                step,
+                &pre.q,
+                &pre.qd,
+                message,
+            ));
+        };
+        let swing = side.other();
+        let dt = self.options.contact.dt;
+        let landing_v1 = self.plant.foot_velocity(swing);
+        let old_foot_vz = self.plant.foot_velocity(side).z;
+        let contact_duration = l.steps as f64 * dt;
+        let params = &self.setup.plant;
+        let mass = params.total_mass();
+        // Δp = J_landing + J_old + (0, 0, −m g)·duration
+        let contact_impulse = self.plant.linear_momentum() - l.momentum_before - l.old_foot_impulse
+            + Vector3::new(0.0, 0.0, mass * params.gravity * contact_duration);
+        self.plant.hold(swing).map_err(|e| {
+            failure(
+                FailureKind::ModelFailure,
+                t,
+                step,
+                &l.q,
+                &l.qd,
+                e.to_string(),
+            )
+        })?;
+        self.plant.set_stance(swing);
+        let (q_plus, qd_plus) = self
+            .plant
+            .state()
+            .map_err(|e| failure(FailureKind::Diverged, t, step, &l.q, &l.qd, e.to_string()))?;
+        self.out.touchdowns.push(TouchdownRecord {
+            step,
+            side,
+            t,
+            q_minus: l.q,
+            qd_minus: l.qd,
+            qd_plus,
+            qd_plus_window: qd_plus,
+            map: l.map,
+            contact_steps: l.steps,
+            contact_impulse,
+            contact_normal_impulse: l.normal_impulse,
+            old_foot_impulse: l.old_foot_impulse,
+            impulse_window: contact_impulse,
+            weight_impulse_window: mass
+                * params.gravity
+                * dt
+                * (l.steps + self.options.impulse_window) as f64,
+            old_foot_vertical_velocity: old_foot_vz,
+            landing_velocity: [l.velocity_before, landing_v1],
+        });
+        self.window = Some((self.out.touchdowns.len() - 1, self.options.impulse_window));
+        self.out.slip.push(self.slip);
+        self.out.sink.push(self.sink);
+        self.slip = 0.0;
+        self.sink = 0.0;
+        self.z_prev = self.plant.foot_position(swing.other()).z;
+        Ok(Impact {
+            t,
+            q_plus,
+            qd_plus,
+            impulse: contact_impulse.into(),
+            friction_ratio: contact_impulse.xy().norm() / contact_impulse.z,
+            old_foot_vertical_velocity: old_foot_vz,
+            touchdown_velocity: l.velocity_before.into(),
+            kinetic_energy: [l.map.kinetic_energy_before, f64::NAN],
+        })
+    }
+
+    fn complete(&mut self, phase: Phase<'_>) -> Result<(), Outcome> {
+        self.steps(phase, true).map(|_| ())
+    }
+}
+
+/// Runs `setup`'s controller, gait, initial condition, noise, unmodeled term, limits and
+/// recording on the rapier contact plant for `setup.simulation.steps` steps, through
+/// biped-dyn's hybrid loop (module doc). Physical failures end the run and are its outcome.
+///
+/// # Errors
+/// Only input errors (setup, plant options, a setting the contact plant cannot honour).
+pub fn walk_on_rapier(setup: &Setup, options: &WalkOptions) -> Result<WalkResult, WalkError> {
+    walk_on_rapier_observed(setup, options, &mut ())
+}
+
+/// [`walk_on_rapier`] with an observer of the hybrid loop's step sequence.
+///
+/// # Errors
+/// As [`walk_on_rapier`].
+pub fn walk_on_rapier_observed(
+    setup: &Setup,
+    options: &WalkOptions,
+    observer: &mut dyn LoopObserver,
+) -> Result<WalkResult, WalkError> {
+    let mut controller = setup.build_controller()?;
+    let mut gait: Gait = setup.build_gait()?;
+    let mut reset = ImpactReset::new(setup.plant);
+    let unmodeled = if options.unmodeled {
+        setup.build_unmodeled()?
+    } else {
+        None
     };
-    log.r.outcome = outcome;
-    out.result = log.r;
-    Ok(out)
+    let mut walk = ContactWalk {
+        plant: ContactPlant::new(setup.plant, options.contact)?,
+        setup,
+        options: *options,
+        unmodeled,
+        noise: setup.build_noise()?,
+        out: WalkResult {
+            result: SimulationResult::empty(0, String::new()),
+            touchdowns: Vec::new(),
+            slip: Vec::new(),
+            sink: Vec::new(),
+            missed_anticipations: 0,
+            scuff_impulse_max: 0.0,
+            rapier_steps: 0,
+        },
+        window: None,
+        landing: None,
+        z_prev: 0.0,
+        slip: 0.0,
+        sink: 0.0,
+    };
+    let result = run_hybrid(
+        &mut walk,
+        controller.as_mut(),
+        &mut gait,
+        &mut reset,
+        &setup.simulation,
+        observer,
+    )?;
+    Ok(WalkResult { result, ..walk.out })
 }

@@ -86,7 +86,9 @@ pub use compare::{
     reference_trajectory, symplectic_euler_trajectory,
 };
 
-pub use closed_loop::{TouchdownRecord, WalkError, WalkOptions, WalkResult, walk_on_rapier};
+pub use closed_loop::{
+    TouchdownRecord, WalkError, WalkOptions, WalkResult, walk_on_rapier, walk_on_rapier_observed,
+};
 pub use contact_plant::{CONTACT_NDOFS, ContactOptions, ContactPlant, ankle_rate_map, leg_index};
 pub use plant::{PlantOptions, RapierPlant};
 

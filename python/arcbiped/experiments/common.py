@@ -184,17 +184,17 @@ def _total_variation_rate(t: np.ndarray, u: np.ndarray) -> float:
 
 
 def torque_windows(result: SimulationResult) -> dict[str, Any]:
-    """Per-step peak |u| (N·m), and the chattering index (total variation of u per second,
-    summed over joints) in the first ``IMPACT_WINDOW``·T_s after each impact against the rest
-    of the steps (step 1 starts at the initial reset, not at an impact, and is reported
-    apart)."""
+    """Per-step peak |u| (N·m, the largest over the joints of the run metrics' per-step peak,
+    taken at every computed instant, not only the recorded rows), and the chattering index
+    (total variation of u per second on the recorded rows, summed over joints) in the first
+    ``IMPACT_WINDOW``·T_s after each impact against the rest of the steps (step 1 starts at
+    the initial reset, not at an impact, and is reported apart)."""
     period = result.setup.gait.step_period
     after, rest, first = [], [], math.nan
-    peaks = []
+    peaks = [max(s["u_peak"]) for s in result.metrics["steps"]]
     for rec in result.steps:
         mask = result.step == rec.index
         t, u = result.t[mask], result.u[mask]
-        peaks.append(float(np.max(np.abs(u))) if len(u) else math.nan)
         window = t <= rec.start + IMPACT_WINDOW * period
         head, tail = (
             _total_variation_rate(t[window], u[window]),

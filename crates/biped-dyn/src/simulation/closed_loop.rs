@@ -30,6 +30,30 @@ pub enum ClosedLoopError {
     Dynamics(#[from] DynamicsError),
 }
 
+/// The controller's measurements at t: (q, q̇) + η(t) with the sensor noise η (none: exact),
+/// into `measured` (18: q then q̇). Every plant measures through this function.
+///
+/// # Errors
+/// The noise could not be evaluated (non-finite t).
+pub fn measure(
+    noise: Option<&SensorNoise>,
+    t: f64,
+    q: &[f64],
+    qd: &[f64],
+    measured: &mut [f64; 2 * NDOF],
+) -> Result<(), ControlError> {
+    measured[..NDOF].copy_from_slice(q);
+    measured[NDOF..].copy_from_slice(qd);
+    if let Some(noise) = noise {
+        let mut eta = [0.0; 2 * NDOF];
+        noise.eval(t, &mut eta)?;
+        for (m, e) in measured.iter_mut().zip(eta) {
+            *m += e;
+        }
+    }
+    Ok(())
+}
+
 /// The simulated robot: true masses, dynamics of both stance sides, unmodeled term, noise.
 pub struct Plant {
     params: BipedParams,
@@ -187,15 +211,7 @@ impl<'a> ClosedLoop<'a> {
             .sample(t, &mut self.q_d, &mut self.qd_d, &mut self.qdd_d)?;
         let (q, rest) = x.split_at(NDOF);
         let (qd, xc) = rest.split_at(NDOF);
-        self.measured[..NDOF].copy_from_slice(q);
-        self.measured[NDOF..].copy_from_slice(qd);
-        if let Some(noise) = &self.plant.noise {
-            let mut eta = [0.0; 2 * NDOF];
-            noise.eval(t, &mut eta)?;
-            for (m, e) in self.measured.iter_mut().zip(eta) {
-                *m += e;
-            }
-        }
+        measure(self.plant.noise.as_ref(), t, q, qd, &mut self.measured)?;
         let reference = ReferenceSample {
             q: &self.q_d,
             qd: &self.qd_d,
@@ -211,29 +227,6 @@ impl<'a> ClosedLoop<'a> {
             &mut self.u,
             &mut self.state_dot,
         )?;
-        Ok(())
-    }
-
-    /// The controller's internal state reset at a step start (t, post-impact x), in place.
-    ///
-    /// # Errors
-    /// The reference or the controller failed.
-    pub(crate) fn reset_controller(
-        &mut self,
-        t: f64,
-        x: &mut [f64],
-    ) -> Result<(), ClosedLoopError> {
-        self.gait
-            .sample(t, &mut self.q_d, &mut self.qd_d, &mut self.qdd_d)?;
-        let reference = ReferenceSample {
-            q: &self.q_d,
-            qd: &self.qd_d,
-            qdd: &self.qdd_d,
-        };
-        let (q, rest) = x.split_at_mut(NDOF);
-        let (qd, xc) = rest.split_at_mut(NDOF);
-        self.controller
-            .reset_at_step_start(t, q, qd, &reference, xc)?;
         Ok(())
     }
 

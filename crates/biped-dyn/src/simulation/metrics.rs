@@ -4,10 +4,13 @@
 //! - per step: RMS of each joint's tracking error e = q − q_d over the step's samples, and
 //!   ‖e‖∞ at the step's end (just before touchdown);
 //! - the first time ‖e‖∞ < 0.01 rad, and the time after which it stays below (settling);
-//! - peak |u_i| and RMS torque per joint, and the chattering index: the total variation
+//! - peak |u_i| per joint, per step and over the run, and the largest ‖f̃‖, over every instant
+//!   the plant computed (`SimulationResult::extremes`: each accepted integrator step, not only
+//!   the recording grid, which misses short torque peaks);
+//! - RMS torque per joint and the chattering index: the total variation
 //!   Σ_k |u(t_{k+1}) − u(t_k)| per joint divided by the duration (N·m/s, on the recorded grid);
-//! - ‖β̂_π − β‖ at the end, the largest ‖f̃‖ seen, step durations against the plan, and the
-//!   jump of ‖e‖ and ‖ė‖ across each impact.
+//! - ‖β̂_π − β‖ at the end, step durations against the plan, and the jump of ‖e‖ and ‖ė‖
+//!   across each impact (the pre-impact row and the post-impact row that follows it).
 
 use super::outcome::SimulationResult;
 use crate::NDOF;
@@ -32,6 +35,8 @@ pub struct StepMetrics {
     pub error_jump: [f64; 2],
     /// ‖ė‖₂ just before and just after the impact (rad/s).
     pub rate_error_jump: [f64; 2],
+    /// Peak |u_i| per joint over the step's computed instants (N·m).
+    pub u_peak: [f64; NDOF],
 }
 
 /// Metrics of a whole run.
@@ -47,7 +52,7 @@ pub struct RunMetrics {
     pub time_to_threshold: f64,
     /// Time from which ‖e‖∞ stays below 0.01 rad to the end (s, NaN if it does not end below).
     pub settling_time: f64,
-    /// Peak |u_i| per joint (N·m).
+    /// Peak |u_i| per joint over every computed instant of the run (N·m).
     pub u_peak: [f64; NDOF],
     /// RMS of u_i per joint (N·m).
     pub u_rms: [f64; NDOF],
@@ -57,7 +62,7 @@ pub struct RunMetrics {
     pub beta_hat_final: [f64; 3],
     /// ‖β̂_π − β‖ at the end (kg).
     pub beta_error_final: f64,
-    /// Largest ‖f̃‖ seen by the plant.
+    /// Largest ‖f̃‖ seen by the plant at a computed instant.
     pub unmodeled_norm_max: f64,
     /// ‖e‖∞ at the last sample (rad).
     pub final_error_inf: f64,
@@ -121,6 +126,10 @@ pub fn run_metrics(result: &SimulationResult, beta: [f64; 3]) -> RunMetrics {
                 jump(pre, &result.qd, &result.qd_des),
                 jump(post, &result.qd, &result.qd_des),
             ],
+            u_peak: result
+                .extremes
+                .get(record.index - 1)
+                .map_or([f64::NAN; NDOF], |e| e.u_peak),
         });
     }
     let errors: Vec<f64> = (0..n).map(|k| error_inf(result, k)).collect();
@@ -149,6 +158,11 @@ pub fn run_metrics(result: &SimulationResult, beta: [f64; 3]) -> RunMetrics {
     } else {
         0.0
     };
+    for e in &result.extremes {
+        for (peak, step_peak) in u_peak.iter_mut().zip(&e.u_peak) {
+            *peak = peak.max(*step_peak);
+        }
+    }
     for i in 0..NDOF {
         u_rms[i] = (u_rms[i] / (n.max(1) as f64)).sqrt();
         chattering[i] = if duration > 0.0 {
@@ -174,7 +188,12 @@ pub fn run_metrics(result: &SimulationResult, beta: [f64; 3]) -> RunMetrics {
         chattering,
         beta_hat_final,
         beta_error_final: norm_of_difference(&beta_hat_final, &beta),
-        unmodeled_norm_max: result.unmodeled_norm.iter().copied().fold(0.0, f64::max),
+        unmodeled_norm_max: result
+            .unmodeled_norm
+            .iter()
+            .copied()
+            .chain(result.extremes.iter().map(|e| e.unmodeled_norm_max))
+            .fold(0.0, f64::max),
         final_error_inf: errors.last().copied().unwrap_or(f64::NAN),
         duration,
     }

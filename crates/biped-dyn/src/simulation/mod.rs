@@ -11,25 +11,37 @@
 //! - [`many`]: many runs in parallel, reduced to their metrics (sweeps).
 //! - [`metrics`]: the scalar metrics of a run (tracking, torque, chattering, estimates).
 //! - [`outcome`]: how a run ended ([`Outcome`]) and the per-step records.
-//! - [`run`]: [`simulate`], the step loop.
+//! - [`hybrid_loop`]: [`run_hybrid`], the step sequence, written once for every plant
+//!   ([`HybridPlant`]).
+//! - [`rigid_plant`]: biped-dyn's plant for it (integrator, touchdown guard, impact map).
+//! - [`recording`]: the recorded rows and the per-step extremes.
+//! - [`run`]: [`simulate`] (the rigid plant through the loop) and the settings checks.
 //! - [`setup`]: a whole experiment as plain data ([`Setup`], [`Setup::paper`]) and its run.
 
 pub mod closed_loop;
 pub mod config;
+pub mod hybrid_loop;
 pub mod many;
 pub mod metrics;
 pub mod outcome;
+pub mod recording;
 pub mod reset;
+pub mod rigid_plant;
 pub mod run;
 pub mod setup;
 
-pub use closed_loop::{ClosedLoop, ClosedLoopError, Plant};
+pub use closed_loop::{ClosedLoop, ClosedLoopError, Plant, measure};
 pub use config::{
     ControlTiming, FailureLimits, InitialCondition, IntegratorChoice, SimulationConfig,
 };
+pub use hybrid_loop::{HybridPlant, Impact, LoopObserver, Phase, Touchdown, run_hybrid};
 pub use many::{RunSummary, run_many, run_summary, validate_all};
 pub use metrics::{RunMetrics, StepMetrics, run_metrics};
-pub use outcome::{FailureKind, Outcome, SimulationFailure, SimulationResult, StepRecord};
+pub use outcome::{
+    FailureKind, Outcome, SimulationFailure, SimulationResult, StepExtremes, StepRecord,
+};
+pub use recording::{Recording, Sample};
 pub use reset::ImpactReset;
+pub use rigid_plant::RigidPlant;
 pub use run::{SimulationSetupError, simulate};
 pub use setup::{ControllerCase, ControllerSpec, NoiseSpec, Setup, SetupError, UnmodeledSpec};

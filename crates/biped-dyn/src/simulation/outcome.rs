@@ -115,11 +115,23 @@ pub struct StepRecord {
     pub planning_mass_floored: bool,
 }
 
+/// The extremes of one step over every instant the plant computed (each accepted integrator
+/// step's end, each rapier step, the impact instants and the recorded rows), not only the
+/// recording grid.
+#[derive(Clone, Debug, PartialEq, Default)]
+pub struct StepExtremes {
+    /// max |u_i| per joint (N·m, 9).
+    pub u_peak: [f64; NDOF],
+    /// max ‖f̃‖ (N·m).
+    pub unmodeled_norm_max: f64,
+}
+
 /// Everything a run produced. Sample arrays are row-major with one row per recorded time.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SimulationResult {
     /// Sample times (s), every `record_period` on the global clock, plus each impact instant
-    /// twice (pre- and post-impact rows).
+    /// twice (the pre-impact row, labeled with the step the impact ends, and the post-impact
+    /// row after the controller's step-start reset, labeled with the next step).
     pub t: Vec<f64>,
     /// q (rad), rows of 9.
     pub q: Vec<f64>,
@@ -145,6 +157,10 @@ pub struct SimulationResult {
     pub step: Vec<usize>,
     /// The completed steps.
     pub steps: Vec<StepRecord>,
+    /// Per step label k (entry k − 1): the extremes over the step's computed instants, for
+    /// every step that has a row (the last completed step's successor holds its post-impact
+    /// row).
+    pub extremes: Vec<StepExtremes>,
     /// How the run ended.
     pub outcome: Outcome,
     /// Integrator statistics summed over all phases.
@@ -172,6 +188,7 @@ impl SimulationResult {
             side: Vec::new(),
             step: Vec::new(),
             steps: Vec::new(),
+            extremes: Vec::new(),
             outcome: Outcome::Completed,
             stats: Stats::default(),
             integrator,

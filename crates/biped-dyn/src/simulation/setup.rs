@@ -244,11 +244,11 @@ impl Setup {
         })
     }
 
-    /// The plant with its unmodeled term and noise.
+    /// The plant's unmodeled term f̃ (None when no part is enabled), for every plant.
     ///
     /// # Errors
-    /// Invalid robot parameters or uncertainty settings.
-    pub fn build_plant(&self) -> Result<Plant, SetupError> {
+    /// Invalid uncertainty settings.
+    pub fn build_unmodeled(&self) -> Result<Option<Box<dyn UnmodeledTerm>>, SetupError> {
         let u = &self.unmodeled;
         let mut terms: Vec<Box<dyn UnmodeledTerm>> = Vec::new();
         if u.baseline {
@@ -262,19 +262,38 @@ impl Setup {
                 NDOF, coulomb, scale, viscous,
             )?));
         }
-        let unmodeled: Option<Box<dyn UnmodeledTerm>> = match terms.len() {
+        Ok(match terms.len() {
             0 => None,
             _ => Some(Box::new(SumOfTerms::new(NDOF, terms)?)),
-        };
-        let noise = match self.noise {
+        })
+    }
+
+    /// The sensor noise on the controller's measurements (18 channels: q then q̇), for every
+    /// plant.
+    ///
+    /// # Errors
+    /// Invalid noise settings.
+    pub fn build_noise(&self) -> Result<Option<SensorNoise>, SetupError> {
+        Ok(match self.noise {
             None => None,
             Some(n) => {
                 let mut sigma = [n.sigma_q; 2 * NDOF];
                 sigma[NDOF..].fill(n.sigma_qd);
                 Some(SensorNoise::new(n.seed, n.period, &sigma)?)
             }
-        };
-        Ok(Plant::new(self.plant, unmodeled, noise)?)
+        })
+    }
+
+    /// The plant with its unmodeled term and noise.
+    ///
+    /// # Errors
+    /// Invalid robot parameters or uncertainty settings.
+    pub fn build_plant(&self) -> Result<Plant, SetupError> {
+        Ok(Plant::new(
+            self.plant,
+            self.build_unmodeled()?,
+            self.build_noise()?,
+        )?)
     }
 
     /// Checks every input that can be checked without planning the gait: robot, gait spec,
