@@ -48,11 +48,11 @@
 use arc_core::control::uncertainty::{SensorNoise, UnmodeledTerm};
 use arc_core::control::{Controller, ReferenceSample};
 use biped_dyn::gait::Gait;
-use biped_dyn::simulation::hybrid_loop::failure;
+use biped_dyn::simulation::hybrid_loop::{Stop, failure};
 use biped_dyn::simulation::{
     ControlTiming, FailureKind, HybridPlant, Impact, ImpactReset, IntegratorChoice, LoopObserver,
-    Outcome, Phase, Sample, Setup, SimulationConfig, SimulationResult, SimulationSetupError,
-    Touchdown, measure, run_hybrid,
+    Phase, Sample, Setup, SimulationConfig, SimulationResult, SimulationSetupError, Touchdown,
+    measure, run_hybrid,
 };
 use biped_dyn::{ImpactOutcome, NDOF, NPARAMS, Side, impact_map};
 use nalgebra::Vector3;
@@ -319,7 +319,7 @@ impl ContactWalk<'_> {
         &mut self,
         phase: Phase<'_>,
         until_window_done: bool,
-    ) -> Result<Option<Touchdown>, Outcome> {
+    ) -> Result<Option<Touchdown>, Stop> {
         let Phase {
             step: k,
             mut t,
@@ -602,7 +602,7 @@ impl HybridPlant for ContactWalk<'_> {
         })
     }
 
-    fn run_phase(&mut self, phase: Phase<'_>) -> Result<Touchdown, Outcome> {
+    fn run_phase(&mut self, phase: Phase<'_>) -> Result<Touchdown, Stop> {
         let (t, step) = (phase.t, phase.step);
         self.steps(phase, false)?.ok_or_else(|| {
             let message = "the phase ended without a touchdown";
@@ -617,12 +617,7 @@ impl HybridPlant for ContactWalk<'_> {
         })
     }
 
-    fn impact(
-        &mut self,
-        step: usize,
-        side: Side,
-        touchdown: &Touchdown,
-    ) -> Result<Impact, Outcome> {
+    fn impact(&mut self, step: usize, side: Side, touchdown: &Touchdown) -> Result<Impact, Stop> {
         let pre = &touchdown.pre;
         let t = pre.t;
         let Some(l) = self.landing.take() else {
@@ -700,7 +695,7 @@ impl HybridPlant for ContactWalk<'_> {
         })
     }
 
-    fn complete(&mut self, phase: Phase<'_>) -> Result<(), Outcome> {
+    fn complete(&mut self, phase: Phase<'_>) -> Result<(), Stop> {
         self.steps(phase, true).map(|_| ())
     }
 }

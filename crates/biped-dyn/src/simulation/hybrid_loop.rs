@@ -8,8 +8,9 @@
 //! 3. the pre-impact row is recorded and the step checked against
 //!    `FailureLimits::step_too_short`;
 //! 4. the plant applies the impact and relabels the legs;
-//! 5. the gait re-plans the next step from the controller's β̂ (`Gait::on_impact`, the true
-//!    masses for a controller without an estimate) and the step's record is kept;
+//! 5. the gait re-plans the next step from the controller's β̂ when the impact is complete
+//!    (`Gait::on_impact`; the true masses for a controller without an estimate) and the step's
+//!    record is kept;
 //!
 //! until `steps` impacts are reached; the post-impact row of the last impact closes the
 //! record. What differs between plants (how a phase is integrated, how an impact happens) is
@@ -126,15 +127,14 @@ pub trait HybridPlant {
     ///
     /// # Errors
     /// The failure that ends the run (fell, scuffed, step too long, diverged, …).
-    fn run_phase(&mut self, phase: Phase<'_>) -> Result<Touchdown, Outcome>;
+    fn run_phase(&mut self, phase: Phase<'_>) -> Result<Touchdown, Stop>;
 
     /// Applies the impact that ends step `step` (stance `side`) at `touchdown` and relabels
     /// the legs; the plant is then in the post-impact state of the next step.
     ///
     /// # Errors
     /// The failure that ends the run (e.g. a non-positive normal impulse).
-    fn impact(&mut self, step: usize, side: Side, touchdown: &Touchdown)
-    -> Result<Impact, Outcome>;
+    fn impact(&mut self, step: usize, side: Side, touchdown: &Touchdown) -> Result<Impact, Stop>;
 
     /// After the last impact, lets the plant complete measurements still pending (e.g. a
     /// window of steps after the touchdown); the phase is that of the step after the last.
@@ -142,7 +142,7 @@ pub trait HybridPlant {
     ///
     /// # Errors
     /// The failure that ends the run.
-    fn complete(&mut self, phase: Phase<'_>) -> Result<(), Outcome> {
+    fn complete(&mut self, phase: Phase<'_>) -> Result<(), Stop> {
         let _ = phase;
         Ok(())
     }
@@ -163,7 +163,10 @@ pub trait LoopObserver {
 
 impl LoopObserver for () {}
 
-/// A failed run's outcome.
+/// The failure that ends a run (boxed: it carries the state).
+pub type Stop = Box<SimulationFailure>;
+
+/// The failure `kind` at time t in step `step`, state (q, q̇) (the first 9 values of each).
 #[must_use]
 pub fn failure(
     kind: FailureKind,
@@ -172,12 +175,12 @@ pub fn failure(
     q: &[f64],
     qd: &[f64],
     message: impl Into<String>,
-) -> Outcome {
+) -> Stop {
     let mut qa = [0.0; NDOF];
     let mut qda = [0.0; NDOF];
     qa.copy_from_slice(&q[..NDOF]);
     qda.copy_from_slice(&qd[..NDOF]);
-    Outcome::Failed(SimulationFailure {
+    Box::new(SimulationFailure {
         kind,
         t,
         step,
@@ -240,7 +243,7 @@ fn start_step<P: HybridPlant + ?Sized>(
     xc: &mut [f64],
     recording: &mut Recording,
     observer: &mut dyn LoopObserver,
-) -> Result<(), Outcome> {
+) -> Result<(), Stop> {
     let fail = |what: &str, e: &dyn std::fmt::Display| {
         failure(
             FailureKind::ModelFailure,
@@ -290,7 +293,7 @@ fn walk<P: HybridPlant + ?Sized>(
         let (mut q_d, mut qd_d, mut qdd_d) = ([0.0; NDOF], [0.0; NDOF], [0.0; NDOF]);
         if let Err(e) = gait.sample(t, &mut q_d, &mut qd_d, &mut qdd_d) {
             let message = format!("reference at t0: {e}");
-            return failure(FailureKind::ModelFailure, t, 1, &q, &qd, message);
+            return Outcome::Failed(*failure(FailureKind::ModelFailure, t, 1, &q, &qd, message));
         }
         for i in 0..NDOF {
             q[i] = q_d[i] + config.initial.position_error[i];
@@ -298,13 +301,13 @@ fn walk<P: HybridPlant + ?Sized>(
         }
     }
     if let Err(e) = plant.start(t, gait.side(), &q, &qd) {
-        return failure(FailureKind::ModelFailure, t, 1, &q, &qd, e);
+        return Outcome::Failed(*failure(FailureKind::ModelFailure, t, 1, &q, &qd, e));
     }
     controller.initial_state(&mut xc);
-    if let Err(o) = start_step(
+    if let Err(f) = start_step(
         plant, controller, gait, 1, t, &q, &qd, &mut xc, recording, observer,
     ) {
-        return o;
+        return Outcome::Failed(*f);
     }
     for k in 1..=config.steps {
         let side = gait.side();
@@ -322,27 +325,48 @@ fn walk<P: HybridPlant + ?Sized>(
             recording,
         }) {
             Ok(td) => td,
-            Err(o) => return o,
+            Err(f) => return Outcome::Failed(*f),
         };
         let pre = &touchdown.pre;
         observer.touchdown(k, pre.t);
         recording.push(pre, side, k);
         if let Some(why) = config.limits.step_too_short(gait, k, step_start, pre.t) {
-            return failure(FailureKind::StepTooShort, pre.t, k, &pre.q, &pre.qd, why);
+            return Outcome::Failed(*failure(
+                FailureKind::StepTooShort,
+                pre.t,
+                k,
+                &pre.q,
+                &pre.qd,
+                why,
+            ));
         }
         let impact = match plant.impact(k, side, &touchdown) {
             Ok(i) => i,
-            Err(o) => return o,
+            Err(f) => return Outcome::Failed(*f),
         };
         let te = impact.t;
         let pre = &touchdown.pre;
-        let beta_hat = pre.beta.unwrap_or(plant.true_masses());
+        // the estimate the controller holds when the impact is complete (on a contact plant
+        // its state advanced over the first contact step, then held)
+        let mut estimate = [0.0; NPARAMS];
+        let beta_hat = if controller.parameter_estimate(&xc, &mut estimate) {
+            estimate
+        } else {
+            plant.true_masses()
+        };
         let planned_start = gait.planned_step_start();
         let replan = match gait.on_impact(te, side, beta_hat, reset) {
             Ok(report) => report.mass_floored.iter().any(|f| *f),
             Err(e) => {
                 let message = format!("re-planning: {e}");
-                return failure(FailureKind::ModelFailure, te, k, &pre.q, &pre.qd, message);
+                return Outcome::Failed(*failure(
+                    FailureKind::ModelFailure,
+                    te,
+                    k,
+                    &pre.q,
+                    &pre.qd,
+                    message,
+                ));
             }
         };
         observer.impact(k, te);
@@ -366,7 +390,7 @@ fn walk<P: HybridPlant + ?Sized>(
             planning_mass_floored: replan,
         });
         (t, q, qd) = (te, impact.q_plus, impact.qd_plus);
-        if let Err(o) = start_step(
+        if let Err(f) = start_step(
             plant,
             controller,
             gait,
@@ -378,7 +402,7 @@ fn walk<P: HybridPlant + ?Sized>(
             recording,
             observer,
         ) {
-            return o;
+            return Outcome::Failed(*f);
         }
     }
     let last = Phase {
@@ -394,6 +418,6 @@ fn walk<P: HybridPlant + ?Sized>(
     };
     match plant.complete(last) {
         Ok(()) => Outcome::Completed,
-        Err(o) => o,
+        Err(f) => Outcome::Failed(*f),
     }
 }

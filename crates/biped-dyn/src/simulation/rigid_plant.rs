@@ -18,8 +18,8 @@ use nalgebra::Vector3;
 
 use super::closed_loop::{ClosedLoop, ClosedLoopError, Held, Plant};
 use super::config::{ControlTiming, SimulationConfig};
-use super::hybrid_loop::{HybridPlant, Impact, Phase, Touchdown, failure};
-use super::outcome::{FailureKind, Outcome};
+use super::hybrid_loop::{HybridPlant, Impact, Phase, Stop, Touchdown, failure};
+use super::outcome::FailureKind;
 use super::recording::Sample;
 use super::run::SimulationSetupError;
 use crate::gait::Gait;
@@ -131,11 +131,7 @@ enum Segment {
     Reached(f64, Vec<f64>),
 }
 
-fn segment_failure(
-    outcome: PhaseOutcome<ClosedLoopError>,
-    k: usize,
-    limits: (f64, f64),
-) -> Outcome {
+fn segment_failure(outcome: PhaseOutcome<ClosedLoopError>, k: usize, limits: (f64, f64)) -> Stop {
     let (min_hip, scuff_depth) = limits;
     match outcome {
         PhaseOutcome::Event { index: 1, t, x, .. } => failure(
@@ -222,7 +218,7 @@ impl HybridPlant for RigidPlant<'_> {
         clippy::too_many_lines,
         reason = "the phase reads best as one sequence of segments"
     )]
-    fn run_phase(&mut self, phase: Phase<'_>) -> Result<Touchdown, Outcome> {
+    fn run_phase(&mut self, phase: Phase<'_>) -> Result<Touchdown, Stop> {
         let Phase {
             step: k,
             mut t,
@@ -378,12 +374,7 @@ impl HybridPlant for RigidPlant<'_> {
         Ok(Touchdown { pre })
     }
 
-    fn impact(
-        &mut self,
-        step: usize,
-        side: Side,
-        touchdown: &Touchdown,
-    ) -> Result<Impact, Outcome> {
+    fn impact(&mut self, step: usize, side: Side, touchdown: &Touchdown) -> Result<Impact, Stop> {
         let pre = &touchdown.pre;
         let fail = |kind, message: String| failure(kind, pre.t, step, &pre.q, &pre.qd, message);
         // the impact with the plant's true masses, then relabeling
