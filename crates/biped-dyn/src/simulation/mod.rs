@@ -11,7 +11,11 @@
 //! - [`many`]: many runs in parallel, reduced to their metrics (sweeps).
 //! - [`metrics`]: the scalar metrics of a run (tracking, torque, chattering, estimates).
 //! - [`outcome`]: how a run ended ([`Outcome`]) and the per-step records.
-//! - [`run`]: [`simulate`], the step loop.
+//! - [`hybrid_loop`]: [`run_hybrid`], the step sequence, written once for every plant
+//!   ([`HybridPlant`]).
+//! - [`rigid_plant`]: biped-dyn's plant for it (integrator, touchdown guard, impact map).
+//! - [`recording`]: the recorded rows and the per-step extremes.
+//! - [`run`]: [`simulate`] (the rigid plant through the loop) and the settings checks.
 //! - [`setup`]: a whole experiment as plain data ([`Setup`]) and its run.
 //! - [`paper`]: the paper's Section V setup, the one place its values are written.
 //! - [`setup_tree`]: a setup as a value tree (TOML, Python dicts): strict reading over the
@@ -19,25 +23,33 @@
 
 pub mod closed_loop;
 pub mod config;
+pub mod hybrid_loop;
 pub mod key_error;
 pub mod many;
 pub mod metrics;
 pub mod outcome;
 pub mod paper;
+pub mod recording;
 pub mod reset;
+pub mod rigid_plant;
 pub mod run;
 pub mod setup;
 pub mod setup_tree;
 
-pub use closed_loop::{ClosedLoop, ClosedLoopError, Plant};
+pub use closed_loop::{ClosedLoop, ClosedLoopError, Plant, measure};
 pub use config::{
     ControlTiming, FailureLimits, InitialCondition, IntegratorChoice, SimulationConfig,
 };
+pub use hybrid_loop::{HybridPlant, Impact, LoopObserver, Phase, Touchdown, run_hybrid};
 pub use key_error::{KeyError, KeyProblem};
 pub use many::{RunSummary, plan_all, run_many, run_summary, validate_all};
 pub use metrics::{RunMetrics, StepMetrics, run_metrics};
-pub use outcome::{FailureKind, Outcome, SimulationFailure, SimulationResult, StepRecord};
+pub use outcome::{
+    FailureKind, Outcome, SimulationFailure, SimulationResult, StepExtremes, StepRecord,
+};
+pub use recording::{Recording, Sample};
 pub use reset::ImpactReset;
+pub use rigid_plant::RigidPlant;
 pub use run::{SimulationSetupError, simulate};
 pub use setup::{
     ControllerCase, ControllerSpec, GaitSetup, NoiseSpec, Setup, SetupError, UnmodeledSpec,

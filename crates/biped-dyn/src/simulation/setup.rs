@@ -258,18 +258,11 @@ impl Setup {
         })
     }
 
-    /// The plant with its unmodeled term and noise.
+    /// The plant's unmodeled term f̃ (None when no part is enabled), for every plant.
     ///
     /// # Errors
-    /// Invalid robot parameters or uncertainty settings.
-    pub fn build_plant(&self) -> Result<Plant, SetupError> {
-        let unmodeled = self.build_unmodeled()?;
-        let noise = self.build_noise()?;
-        Ok(Plant::new(self.robot, unmodeled, noise)?)
-    }
-
-    /// The sum of the enabled unmodeled terms (None: none enabled).
-    fn build_unmodeled(&self) -> Result<Option<Box<dyn UnmodeledTerm>>, ControlError> {
+    /// Invalid uncertainty settings.
+    pub fn build_unmodeled(&self) -> Result<Option<Box<dyn UnmodeledTerm>>, SetupError> {
         let u = &self.unmodeled;
         let mut terms: Vec<Box<dyn UnmodeledTerm>> = Vec::new();
         if u.baseline {
@@ -289,15 +282,32 @@ impl Setup {
         })
     }
 
-    /// The measurement noise (None: exact measurements).
-    fn build_noise(&self) -> Result<Option<SensorNoise>, ControlError> {
-        self.noise
-            .map(|n| {
+    /// The sensor noise on the controller's measurements (18 channels: q then q̇), for every
+    /// plant.
+    ///
+    /// # Errors
+    /// Invalid noise settings.
+    pub fn build_noise(&self) -> Result<Option<SensorNoise>, SetupError> {
+        Ok(match self.noise {
+            None => None,
+            Some(n) => {
                 let mut sigma = [n.sigma_q; 2 * NDOF];
                 sigma[NDOF..].fill(n.sigma_qd);
-                SensorNoise::new(n.seed, n.period, &sigma)
-            })
-            .transpose()
+                Some(SensorNoise::new(n.seed, n.period, &sigma)?)
+            }
+        })
+    }
+
+    /// The plant with its unmodeled term and noise.
+    ///
+    /// # Errors
+    /// Invalid robot parameters or uncertainty settings.
+    pub fn build_plant(&self) -> Result<Plant, SetupError> {
+        Ok(Plant::new(
+            self.robot,
+            self.build_unmodeled()?,
+            self.build_noise()?,
+        )?)
     }
 
     /// Checks every input that can be checked without planning the gait: robot, gait spec
