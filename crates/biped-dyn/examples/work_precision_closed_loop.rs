@@ -1,12 +1,13 @@
 //! Work-precision study on the real closed loop: the paper's 3-step ARC run
 //! (`Setup::paper(ControllerCase::Arc)`, baseline f̃, 0.2 rad / 0.3 rad/s initial errors),
-//! integrated with DOPRI5 at rtol 1e-6 … 1e-11 (atol = rtol/100) and with fixed-step RK4 at
-//! several dt. Every run is compared with a DOPRI5 reference at rtol 1e-12 (atol 1e-14) on the
+//! integrated with DOPRI5 at rtol 1e-6 … 1e-11 (atol = rtol/100), with RADAU5 (implicit,
+//! finite-difference Jacobian) at rtol 1e-4 … 1e-10 and with fixed-step RK4 at several dt. Every run is compared with a DOPRI5 reference at rtol 1e-12 (atol 1e-14) on the
 //! metrics a result is judged by: the impact times T_2..T_4, the pre-impact state of the last
 //! step (q⁻, q̇⁻), the final tracking error, the peak torque and β̂ at the impacts.
 //!
-//! Run: `cargo run --release -p biped-dyn --example work_precision_closed_loop [--quick]`
-//! (`--quick` skips the RK4 runs below dt = 1e-5 s). Output: a Markdown table (stdout).
+//! Run: `cargo run --release -p biped-dyn --example work_precision_closed_loop [--quick]
+//! [--stiff]` (`--quick` skips the RK4 runs below dt = 1e-5 s, `--stiff` runs only DOPRI5 at
+//! rtol 1e-8 and 1e-10 beside RADAU5). Output: a Markdown table (stdout).
 #![allow(clippy::print_stdout)] // a report printer
 
 use std::time::Instant;
@@ -25,6 +26,8 @@ struct Metrics {
     rhs: u64,
     accepted: u64,
     rejected: u64,
+    jac: u64,
+    lu: u64,
     wall: f64,
 }
 
@@ -53,6 +56,8 @@ fn metrics(r: &SimulationResult, wall: f64) -> Metrics {
         rhs: r.stats.rhs_evals,
         accepted: r.stats.accepted,
         rejected: r.stats.rejected,
+        jac: r.stats.jac_evals,
+        lu: r.stats.lu_decomps,
         wall,
     }
 }
@@ -78,8 +83,10 @@ fn max_diff(a: &[f64], b: &[f64]) -> f64 {
 
 fn row(name: &str, m: &Metrics, r: &Metrics) -> String {
     format!(
-        "| {name} | {} | {} | {} | {:.2e} | {:.2e} | {:.2e} | {:.2e} | {:.2e} | {:.2} | {} |",
+        "| {name} | {} | {} | {} | {} | {} | {:.2e} | {:.2e} | {:.2e} | {:.2e} | {:.2e} | {:.2} | {} |",
         m.rhs,
+        m.jac,
+        m.lu,
         m.accepted,
         m.rejected,
         max_diff(&m.step_ends, &r.step_ends),
@@ -94,6 +101,7 @@ fn row(name: &str, m: &Metrics, r: &Metrics) -> String {
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let quick = std::env::args().any(|a| a == "--quick");
+    let stiff = std::env::args().any(|a| a == "--stiff");
     let reference = run(IntegratorChoice::Dopri5 {
         rtol: 1e-12,
         atol: 1e-14,
@@ -109,10 +117,15 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         reference.wall
     );
     println!(
-        "| method | setting | rhs evals | accepted | rejected | max ΔT_k [s] | final state Δ | Δ e_final [rad] | Δ u_peak [N·m] | Δ β̂ [kg] | wall [s] | outcome |"
+        "| method | setting | rhs evals | Jacobians | LU | accepted | rejected | max ΔT_k [s] | final state Δ | Δ e_final [rad] | Δ u_peak [N·m] | Δ β̂ [kg] | wall [s] | outcome |"
     );
-    println!("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|");
-    for rtol in [1e-6, 1e-7, 1e-8, 1e-9, 1e-10, 1e-11] {
+    println!("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|");
+    let dopri_rtols: &[f64] = if stiff {
+        &[1e-8, 1e-10]
+    } else {
+        &[1e-6, 1e-7, 1e-8, 1e-9, 1e-10, 1e-11]
+    };
+    for &rtol in dopri_rtols {
         let m = run(IntegratorChoice::Dopri5 {
             rtol,
             atol: rtol * 1e-2,
@@ -120,7 +133,17 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let name = format!("DOPRI5 | rtol {rtol:.0e}, atol {:.0e}", rtol * 1e-2);
         println!("{}", row(&name, &m, &reference));
     }
-    let dts: &[f64] = if quick {
+    for rtol in [1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10] {
+        let m = run(IntegratorChoice::Radau5 {
+            rtol,
+            atol: rtol * 1e-2,
+        })?;
+        let name = format!("RADAU5 | rtol {rtol:.0e}, atol {:.0e}", rtol * 1e-2);
+        println!("{}", row(&name, &m, &reference));
+    }
+    let dts: &[f64] = if stiff {
+        &[]
+    } else if quick {
         &[1e-4, 5e-5, 2e-5, 1e-5]
     } else {
         &[1e-4, 5e-5, 2e-5, 1e-5, 5e-6, 2e-6]

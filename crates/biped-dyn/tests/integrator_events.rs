@@ -1,9 +1,9 @@
-//! Event location with both methods: falling ball, direction filter, arming, accuracy of the
+//! Event location with every method (RK4, DOPRI5, RADAU5): falling ball, direction filter, arming, accuracy of the
 //! event time and state, non-terminal events and sampling up to a terminal event.
 
 use biped_dyn::integrator::{
     Arming, Direction, Dopri5Options, Event, FnOde, IntegrateOptions, Method, OdeSystem, Outcome,
-    Recorder, Sampling, brent, integrate_until, integrate_until_observed,
+    Radau5Options, Recorder, Sampling, brent, integrate_until, integrate_until_observed,
 };
 
 const G: f64 = 9.81;
@@ -16,15 +16,16 @@ fn ball() -> impl OdeSystem<Error = std::convert::Infallible> {
     })
 }
 
-fn methods() -> [Method; 2] {
+fn methods() -> [Method; 3] {
     [
         Method::Rk4 { dt: 0.01 },
         Method::Dopri5(Dopri5Options::default()),
+        Method::Radau5(Radau5Options::default()),
     ]
 }
 
 #[test]
-fn falling_ball_touchdown_located_by_both_methods() {
+fn falling_ball_touchdown_located_by_every_method() {
     let h = 10.0;
     let t_star = (2.0 * h / G).sqrt();
     for method in methods() {
@@ -44,7 +45,7 @@ fn falling_ball_touchdown_located_by_both_methods() {
                 "{method:?}: t − t* = {:e}",
                 t - t_star
             );
-            // Both methods are exact on this quadratic trajectory: state to round-off.
+            // Every method is exact on this quadratic trajectory: state to round-off.
             assert!(x[0].abs() < 1e-9, "z = {:e}", x[0]);
             assert!((x[1] + G * t_star).abs() < 1e-9, "v = {}", x[1]);
             assert!(run.stats.event_evals > 2);
@@ -159,6 +160,11 @@ fn event_time_and_state_match_exact_solution_to_method_accuracy() {
         (Method::Rk4 { dt: 1e-3 }, 1e-9, 1e-9),
         (
             Method::Dopri5(Dopri5Options::with_tol(1e-10, 1e-12)),
+            1e-9,
+            1e-8,
+        ),
+        (
+            Method::Radau5(Radau5Options::with_tol(1e-10, 1e-12)),
             1e-9,
             1e-8,
         ),

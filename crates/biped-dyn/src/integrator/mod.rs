@@ -4,6 +4,10 @@
 //! - [`rk4`]: classic fixed-step RK4 ([`Rk4`]) and cubic Hermite interpolation ([`Hermite`]).
 //! - [`dopri5`]: Dormand–Prince 5(4) with FSAL, PI step-size control, step-size floor,
 //!   statistics and 4th-order dense output ([`Dopri5`]).
+//! - [`radau5`]: Radau IIA of order 5 for stiff systems (simplified Newton with a reused
+//!   finite-difference Jacobian, predictive step-size control, the collocation polynomial as
+//!   dense output) ([`Radau5`]); [`jacobian`]: the forward-difference Jacobian
+//!   ([`FdJacobian`]).
 //! - [`event`]: guards g(t, x) with direction and arming rules, located by Brent's method on
 //!   the interpolant ([`Event`], [`brent`]).
 //! - [`integrate_until`] / [`integrate_until_observed`]: the driver. It integrates from
@@ -16,11 +20,12 @@
 //! Springer 1993), §II.1 (RK4), §II.4 (step-size control), §II.5 (DOPRI5), §II.6 (dense
 //! output, event location); Shampine & Thompson (2000) for event location; Brent (1973).
 //!
-//! Stiffness (MODEL.md §4.3): the ARC closed loop has local rates up to ~1e6 s⁻¹ in the
-//! boundary layer of the robust term. Both methods here are explicit; their stability
+//! Stiffness (docs/model.md §4.3): the ARC closed loop has local rates up to ~1e6 s⁻¹ in the
+//! boundary layer of the robust term. RK4 and DOPRI5 are explicit; their stability
 //! interval limits h·|λ| to ≈ 2.8 (RK4) / ≈ 3.3 (DOPRI5). DOPRI5 adapts h to that limit on its
 //! own (with extra rejected steps); a fixed RK4 step above it is silently wrong or blows up.
-//! See `WORK_PRECISION.md` in this folder.
+//! Radau IIA(5) is L-stable, so its step is set by accuracy alone (Hairer & Wanner,
+//! *Solving ODEs II*, §IV.5, §IV.8). See docs/work-precision.md.
 //!
 //! Conventions: forward integration only (t_end ≥ t0); every slice has length n = `dim()`;
 //! length mismatches and invalid options are typed errors ([`ConfigError`], [`Failure`]).
@@ -30,12 +35,16 @@
 
 pub mod dopri5;
 pub mod event;
+pub mod jacobian;
 pub mod ode;
+pub mod radau5;
 pub mod rk4;
 
 pub use dopri5::{Atol, Dopri5, Dopri5Options};
 pub use event::{Arming, Direction, Event, EventOptions, brent};
+pub use jacobian::{FdJacobian, fd_jacobian};
 pub use ode::{FnOde, OdeSystem};
+pub use radau5::{Radau5, Radau5Options};
 pub use rk4::{Hermite, Rk4};
 
 use event::{CheckError, EventState, check_step};
@@ -51,6 +60,25 @@ pub struct Stats {
     pub rhs_evals: u64,
     /// Evaluations of event functions.
     pub event_evals: u64,
+    /// Jacobian evaluations (Radau5; each costs n rhs evaluations, counted in `rhs_evals`).
+    pub jac_evals: u64,
+    /// Factorisations of the iteration matrices (Radau5: one real and one complex n×n LU
+    /// each).
+    pub lu_decomps: u64,
+    /// Solves with a factorised iteration matrix (real n×n or complex n×n, one each).
+    pub linear_solves: u64,
+}
+
+impl std::ops::AddAssign for Stats {
+    fn add_assign(&mut self, other: Self) {
+        self.accepted += other.accepted;
+        self.rejected += other.rejected;
+        self.rhs_evals += other.rhs_evals;
+        self.event_evals += other.event_evals;
+        self.jac_evals += other.jac_evals;
+        self.lu_decomps += other.lu_decomps;
+        self.linear_solves += other.linear_solves;
+    }
 }
 
 /// A slice of the wrong length.
@@ -248,6 +276,8 @@ pub enum Method {
     },
     /// Adaptive DOPRI5.
     Dopri5(Dopri5Options),
+    /// Adaptive Radau IIA(5) for stiff systems. Events use the collocation polynomial.
+    Radau5(Radau5Options),
 }
 
 /// Output times at which the observer's [`Observer::sample`] is called.
@@ -390,6 +420,42 @@ impl Stepper for Dopri5 {
     }
 }
 
+impl Stepper for Radau5 {
+    fn init<S: OdeSystem>(
+        &mut self,
+        sys: &mut S,
+        t0: f64,
+        x0: &[f64],
+        t_end: f64,
+    ) -> Result<(), Failure<S::Error>> {
+        Radau5::init(self, sys, t0, x0, t_end)
+    }
+    fn step<S: OdeSystem>(&mut self, sys: &mut S, t_bound: f64) -> Result<(), Failure<S::Error>> {
+        Radau5::step(self, sys, t_bound)
+    }
+    fn truncate<S: OdeSystem>(&mut self, sys: &mut S, t_e: f64) -> Result<(), Failure<S::Error>> {
+        self.truncate_last_step(sys, t_e)
+    }
+    fn t(&self) -> f64 {
+        Radau5::t(self)
+    }
+    fn x(&self) -> &[f64] {
+        Radau5::x(self)
+    }
+    fn t_prev(&self) -> f64 {
+        Radau5::t_prev(self)
+    }
+    fn x_prev(&self) -> &[f64] {
+        Radau5::x_prev(self)
+    }
+    fn interp(&self, t: f64, out: &mut [f64]) {
+        self.dense_unchecked(t, out);
+    }
+    fn stats(&self) -> Stats {
+        Radau5::stats(self)
+    }
+}
+
 /// RK4 on a fixed grid, keeping both ends of the last step for Hermite interpolation.
 /// Each step costs 4 rhs evaluations: 3 stages plus f at the new point (reused as the next
 /// step's first stage and as the interpolant's end slope).
@@ -527,7 +593,7 @@ impl Stepper for Rk4Stepper {
             accepted: self.k,
             rejected: 0,
             rhs_evals: r.rhs_evals + self.stats.rhs_evals,
-            event_evals: 0,
+            ..Stats::default()
         }
     }
 }
@@ -634,6 +700,10 @@ pub fn integrate_until_observed<S: OdeSystem, O: Observer + ?Sized>(
         }
         Method::Dopri5(o) => {
             let mut st = Dopri5::new(n, o.clone())?;
+            drive(&mut st, system, t0, x0, t_end, events, options, observer)
+        }
+        Method::Radau5(o) => {
+            let mut st = Radau5::new(n, o.clone())?;
             drive(&mut st, system, t0, x0, t_end, events, options, observer)
         }
     };

@@ -3,7 +3,7 @@
 
 use crate::NDOF;
 use crate::gait::Gait;
-use crate::integrator::{Dopri5Options, Method};
+use crate::integrator::{Dopri5Options, Method, Radau5Options};
 
 /// The integrator of the continuous phases (the result states it; see docs/work-precision.md).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -19,6 +19,14 @@ pub enum IntegratorChoice {
     Rk4 {
         /// Step (s).
         dt: f64,
+    },
+    /// Adaptive Radau IIA(5), implicit and L-stable (for the stiff closed loop), tolerances
+    /// as for DOPRI5.
+    Radau5 {
+        /// Relative tolerance.
+        rtol: f64,
+        /// Absolute tolerance.
+        atol: f64,
     },
 }
 
@@ -42,6 +50,9 @@ impl IntegratorChoice {
                 ..Dopri5Options::default()
             }),
             IntegratorChoice::Rk4 { dt } => Method::Rk4 { dt },
+            IntegratorChoice::Radau5 { rtol, atol } => {
+                Method::Radau5(Radau5Options::with_tol(rtol, atol))
+            }
         }
     }
 
@@ -53,11 +64,14 @@ impl IntegratorChoice {
                 format!("DOPRI5 rtol={rtol:e} atol={atol:e}")
             }
             IntegratorChoice::Rk4 { dt } => format!("RK4 dt={dt:e} s"),
+            IntegratorChoice::Radau5 { rtol, atol } => {
+                format!("RADAU5 rtol={rtol:e} atol={atol:e}")
+            }
         }
     }
 
-    /// The same method refined for a convergence check: a tenth of the tolerances (DOPRI5) or
-    /// half the step (RK4).
+    /// The same method refined for a convergence check: a tenth of the tolerances (DOPRI5,
+    /// RADAU5) or half the step (RK4).
     #[must_use]
     pub fn refined(&self) -> IntegratorChoice {
         match *self {
@@ -66,6 +80,10 @@ impl IntegratorChoice {
                 atol: atol * 0.1,
             },
             IntegratorChoice::Rk4 { dt } => IntegratorChoice::Rk4 { dt: dt * 0.5 },
+            IntegratorChoice::Radau5 { rtol, atol } => IntegratorChoice::Radau5 {
+                rtol: rtol * 0.1,
+                atol: atol * 0.1,
+            },
         }
     }
 }

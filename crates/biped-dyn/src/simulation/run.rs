@@ -96,7 +96,8 @@ pub(crate) fn validate(config: &SimulationConfig) -> Result<(), SimulationSetupE
         check_setting("initial error", *v, true, "finite")?;
     }
     match config.integrator {
-        super::IntegratorChoice::Dopri5 { rtol, atol } => {
+        super::IntegratorChoice::Dopri5 { rtol, atol }
+        | super::IntegratorChoice::Radau5 { rtol, atol } => {
             check_setting("rtol", rtol, rtol > 0.0, "positive")?;
             check_setting("atol", atol, atol > 0.0, "positive")?;
         }
@@ -192,10 +193,7 @@ fn failure(
 }
 
 fn add_stats(total: &mut Stats, s: &Stats) {
-    total.accepted += s.accepted;
-    total.rejected += s.rejected;
-    total.rhs_evals += s.rhs_evals;
-    total.event_evals += s.event_evals;
+    *total += *s;
 }
 
 /// Grid times k·period in [from, to) on the global clock.
