@@ -163,8 +163,9 @@ fn event_time_and_state_match_exact_solution_to_method_accuracy() {
             1e-9,
             1e-8,
         ),
+        // RADAU5's global error on this non-stiff problem is ≈ 10× DOPRI5's at equal rtol
         (
-            Method::Radau5(Radau5Options::with_tol(1e-10, 1e-12)),
+            Method::Radau5(Radau5Options::with_tol(1e-11, 1e-13)),
             1e-9,
             1e-8,
         ),

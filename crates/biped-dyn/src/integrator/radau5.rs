@@ -81,7 +81,7 @@ fn eigenvalues() -> (f64, f64, f64) {
 }
 
 /// Settings of [`Radau5`]. `Default` gives rtol = 1e-8, atol = 1e-10 and the constants of
-/// `radau5.f`.
+/// `radau5.f`, except the two Newton settings tuned on the closed loop (see below).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Radau5Options {
     /// Relative tolerance (in [1e-14, 1)).
@@ -100,10 +100,13 @@ pub struct Radau5Options {
     pub fac_min: f64,
     /// Largest step ratio h_new/h, > 1. Hairer: 8.
     pub fac_max: f64,
-    /// Newton iterations per step before the step is retried with h/2 (≥ 1). Hairer: 7.
+    /// Newton iterations per step before the step is retried with h/2 (≥ 1). Default 10
+    /// (Hairer: 7); it also relaxes the early "too slow" test, which on the ARC closed loop
+    /// rejected one step in four (docs/work-precision.md).
     pub max_newton: u32,
     /// Keep the Jacobian for the next step when the last iteration's contraction rate θ is at
-    /// most this (in (0, 1)). Hairer: 0.001 (0.1 for expensive Jacobians).
+    /// most this (in (0, 1)). Default 0.1, Hairer's value for expensive Jacobians (his
+    /// default is 0.001): a finite-difference Jacobian costs n rhs evaluations.
     pub jacobian_reuse_theta: f64,
     /// Use the predictive (Gustafsson) step-size controller (default true), else the classic
     /// one.
@@ -124,8 +127,8 @@ impl Default for Radau5Options {
             safety: 0.9,
             fac_min: 0.2,
             fac_max: 8.0,
-            max_newton: 7,
-            jacobian_reuse_theta: 0.001,
+            max_newton: 10,
+            jacobian_reuse_theta: 0.1,
             predictive: true,
             newton_tol: None,
         }
