@@ -17,7 +17,8 @@
 //!
 //! Accuracy: the root is located on the interpolant, so the event time carries the
 //! interpolant error divided by |dg/dt| (DOPRI5: 4th-order dense output, local error O(h⁵);
-//! RK4: cubic Hermite, O(h⁴)), on top of the bracket tolerance. The state at a terminal event
+//! RK4: cubic Hermite, O(h⁴); RADAU5: the collocation polynomial, O(h⁴), at steps that are
+//! often far longer), on top of the bracket tolerance. The state at a terminal event
 //! is by default recomputed with one step of the main method from the start of the step to
 //! the event time (`refine_event_state`), so it has the method's full step accuracy; g at
 //! that state may then differ from 0 by the (tiny) interpolation error.
