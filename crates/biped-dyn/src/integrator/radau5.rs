@@ -34,6 +34,11 @@
 //! factorisation allocates one real and one complex n×n matrix (nalgebra's LU owns its
 //! matrix), otherwise the step does not allocate.
 
+#![allow(
+    clippy::excessive_precision,
+    reason = "the transformation matrices are radau5.f's 20-digit constants, as printed there"
+)]
+
 use nalgebra::{Complex, DMatrix, DVectorViewMut, LU, dimension::Dyn};
 
 use super::dopri5::Atol;
