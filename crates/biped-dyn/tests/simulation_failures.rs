@@ -8,7 +8,7 @@
 //! the ground before the touchdown guard is armed → `Scuffed`; (c) the swing foot is held
 //! up so it never comes down before the end of the allowed phase range → `StepTooLong`;
 //! (d) fixed-step RK4 with a huge step on the stiff ARC law blows up → `Diverged`;
-//! (e) a negative rtol → `SimulationSetupError::InvalidSetting`.
+//! (e) a negative rtol → `SimulationSetupError::Setting` naming `simulation.integrator.rtol`.
 #![allow(clippy::print_stdout, reason = "tests print the measured values")]
 
 mod simulation_common;
@@ -239,7 +239,7 @@ fn negative_rtol_is_a_setup_error() {
     println!("Setup::run: {err}");
     assert!(matches!(
         err,
-        SetupError::Simulation(SimulationSetupError::InvalidSetting { what: "rtol", value, .. }) if value == -1e-8
+        SetupError::Simulation(SimulationSetupError::Setting(ref e)) if e.path == "simulation.integrator.rtol" && e.message.contains("-0.00000001")
     ));
     // and the same through simulate() directly, before anything is integrated
     let mut plant = Plant::new(setup.robot, None, None).unwrap();
@@ -256,6 +256,6 @@ fn negative_rtol_is_a_setup_error() {
     println!("simulate: {err}");
     assert!(matches!(
         err,
-        SimulationSetupError::InvalidSetting { what: "rtol", .. }
+        SimulationSetupError::Setting(ref e) if e.path == "simulation.integrator.rtol"
     ));
 }

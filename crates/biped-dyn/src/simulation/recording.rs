@@ -83,11 +83,7 @@ impl Recording {
 
     /// Adds integrator statistics.
     pub fn add_stats(&mut self, s: &Stats) {
-        let total = &mut self.result.stats;
-        total.accepted += s.accepted;
-        total.rejected += s.rejected;
-        total.rhs_evals += s.rhs_evals;
-        total.event_evals += s.event_evals;
+        self.result.stats += *s;
     }
 
     /// The result so far (the completed steps are added by the loop).

@@ -5,8 +5,9 @@ use arc_core::control::Controller;
 use thiserror::Error;
 
 use super::closed_loop::Plant;
-use super::config::{ControlTiming, SimulationConfig};
+use super::config::SimulationConfig;
 use super::hybrid_loop::run_hybrid;
+use super::key_error::KeyError;
 use super::outcome::SimulationResult;
 use super::reset::ImpactReset;
 use super::rigid_plant::RigidPlant;
@@ -15,16 +16,10 @@ use crate::gait::Gait;
 /// A configuration that cannot be run (an input error, raised before anything is simulated).
 #[derive(Debug, Clone, PartialEq, Error)]
 pub enum SimulationSetupError {
-    /// A setting is out of range.
-    #[error("invalid simulation setting {what} = {value}: {requirement}")]
-    InvalidSetting {
-        /// The setting.
-        what: &'static str,
-        /// Its value.
-        value: f64,
-        /// The requirement.
-        requirement: &'static str,
-    },
+    /// A setting is out of range (its message names the key path,
+    /// e.g. `simulation.integrator.rtol`).
+    #[error(transparent)]
+    Setting(#[from] KeyError),
     /// The controller is not for 9 joints.
     #[error("controller has {0} joints, the biped 9")]
     ControllerSize(usize),
@@ -38,81 +33,10 @@ pub enum SimulationSetupError {
     },
 }
 
-fn check_setting(
-    what: &'static str,
-    value: f64,
-    ok: bool,
-    requirement: &'static str,
-) -> Result<(), SimulationSetupError> {
-    if ok && value.is_finite() {
-        Ok(())
-    } else {
-        Err(SimulationSetupError::InvalidSetting {
-            what,
-            value,
-            requirement,
-        })
-    }
-}
-
+/// Checks every setting of a run before anything is simulated (the checks are those of
+/// [`SimulationConfig::validate`], which name the key path).
 pub(crate) fn validate(config: &SimulationConfig) -> Result<(), SimulationSetupError> {
-    check_setting(
-        "steps",
-        config.steps as f64,
-        config.steps >= 1,
-        "at least 1",
-    )?;
-    check_setting(
-        "record_period",
-        config.record_period,
-        config.record_period > 0.0,
-        "positive (s)",
-    )?;
-    let s0 = config.initial.start_phase;
-    check_setting(
-        "initial.start_phase",
-        s0,
-        (0.0..1.0).contains(&s0),
-        "in [0, 1)",
-    )?;
-    for v in config
-        .initial
-        .position_error
-        .iter()
-        .chain(&config.initial.velocity_error)
-    {
-        check_setting("initial error", *v, true, "finite")?;
-    }
-    match config.integrator {
-        super::IntegratorChoice::Dopri5 { rtol, atol } => {
-            check_setting("rtol", rtol, rtol > 0.0, "positive")?;
-            check_setting("atol", atol, atol > 0.0, "positive")?;
-        }
-        super::IntegratorChoice::Rk4 { dt } => check_setting("dt", dt, dt > 0.0, "positive (s)")?,
-    }
-    if let ControlTiming::Sampled { period } = config.timing {
-        check_setting("control period", period, period > 0.0, "positive (s)")?;
-    }
-    let l = &config.limits;
-    check_setting(
-        "min_hip_height",
-        l.min_hip_height,
-        true,
-        "finite (m; a negative height never trips the fall guard)",
-    )?;
-    check_setting(
-        "scuff_depth",
-        l.scuff_depth,
-        l.scuff_depth > 0.0,
-        "positive (m)",
-    )?;
-    check_setting(
-        "min_step_fraction",
-        l.min_step_fraction,
-        (0.0..1.0).contains(&l.min_step_fraction),
-        "in [0, 1)",
-    )?;
-    Ok(())
+    Ok(config.validate()?)
 }
 
 /// Runs the closed loop of `plant`, `controller` and `gait` for `config.steps` steps.
