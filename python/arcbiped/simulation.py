@@ -15,7 +15,10 @@ step, docs/conventions.md):
 ``qd``, ``qd_des``        (N, 9)      joint rates and their reference, rad/s
 ``u``                     (N, 9)      applied torque, N·m
 ``controller_state``      (N, m)      the controller's internal state (m = 0 for PD)
-``beta_hat``              (N, 3)      the controller's estimate β̂_π, kg (NaN if none)
+``beta_hat``              (N, 3)      the estimate the law uses, kg (NaN if none): β̂_π
+                                      for ARC, the raw β̂ for AC, β̂(0) for RC and IO-PD
+``beta_hat_raw``          (N, 3)      the raw adaptation state β̂, kg (ARC and AC only;
+                                      a property reading ``controller_state``)
 ``unmodeled_norm``        (N,)        ‖f̃‖ acting on the plant, N·m
 ``side``                  (N,)        stance leg, 0 left / 1 right (int8)
 ``step``                  (N,)        step index k, 1-based (int64)
@@ -50,6 +53,12 @@ __all__ = [
 ]
 
 FloatArray = NDArray[np.float64]
+
+#: Joints (q, u, x_c) and uncertain parameters (β̂) of the biped.
+NDOF = 9
+NPARAMS = 3
+#: The controller cases whose state carries an adapted β̂ (the last NPARAMS entries).
+ADAPTING_CASES: tuple[ControllerCase, ...] = ("ac", "arc")
 
 #: The outcome kinds ("completed" or a failure).
 OUTCOME_KINDS = (
@@ -265,6 +274,20 @@ class SimulationResult:
     def error(self) -> FloatArray:
         """Tracking error q − q_d (N, 9), rad."""
         return self.q - self.q_des
+
+    @property
+    def beta_hat_raw(self) -> FloatArray | None:
+        """The raw adaptation state β̂ (N, 3), kg, of an adapting law (ARC, AC), else None.
+
+        An adapting law's state is x_ctrl = [x_c (9); β̂ (3)] (``arc_core::control::sliding``);
+        ARC uses its smooth projection β̂_π (:attr:`beta_hat`), AC uses β̂ itself.
+        """
+        width = NDOF + NPARAMS
+        if self.setup.controller.case not in ADAPTING_CASES:
+            return None
+        if self.controller_state.ndim != 2 or self.controller_state.shape[1] != width:
+            return None
+        return np.asarray(self.controller_state[:, NDOF:width], dtype=np.float64)
 
     @property
     def rate_error(self) -> FloatArray:

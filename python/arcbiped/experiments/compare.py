@@ -22,9 +22,11 @@ from arcbiped.experiments.common import (
     write_json,
     write_text,
 )
-from arcbiped.plotting import comparison_figure, estimates_figure, save_figure
+from arcbiped.experiments.fig3 import estimates_plot
+from arcbiped.plotting import ComparisonRun, comparison_figure, save_figure
+from arcbiped.simulation import SimulationResult
 
-__all__ = ["CompareConfig", "case_setups", "run_compare"]
+__all__ = ["CompareConfig", "case_setups", "comparison_run", "gains_label", "run_compare"]
 
 CASE_TITLES = {
     "io_pd": "Case 1 IO-PD",
@@ -75,24 +77,52 @@ def run_compare(out: str | os.PathLike[str], config: CompareConfig | None = None
         "experiment": "compare",
         "cases": {name: metrics_record(r) for name, r in results.items()},
     }
-    curves = {
-        n: (r.t, np.max(np.abs(r.error), axis=1), np.linalg.norm(r.u, axis=1))
+    curves = [
+        comparison_run(r, f"{CASE_TITLES.get(r.setup.controller.case, n)} ({gains_label(r.setup)})")
         for n, r in results.items()
-    }
-    save_figure(comparison_figure(curves, f"Cases 1–4, {cfg.steps} steps"), out_dir / "comparison")
+    ]
+    save_figure(comparison_figure(curves, f"Cases 1–4 — {cfg.steps} steps"), out_dir / "comparison")
     for name, r in results.items():
         case: ControllerCase = r.setup.controller.case
         if case in ("ac", "arc"):
-            g = r.setup.controller.gains
-            fig = estimates_figure(
-                r.t, r.beta_hat, r.setup.robot.masses, g.beta_min, g.beta_max,
-                list(r.impact_times), f"{name}: estimates",
-            )  # fmt: skip
+            fig = estimates_plot(r, f"{name} — parameter estimates ({gains_label(r.setup)})")
             save_figure(fig, out_dir / f"estimates_{_slug(name)}")
     write_json(out_dir / "metrics.json", doc)
     write_text(out_dir / "metrics.md", "# Cases 1–4\n\n" + metrics_markdown(doc["cases"]))
     cfg.to_toml(out_dir / "config.toml")
     return doc
+
+
+def _gain(value: Any) -> str:
+    """A scalar gain s as "s I", a full matrix as "(matrix)"."""
+    return rf"{value:g}\,I" if isinstance(value, (int, float)) else r"\mathrm{(matrix)}"
+
+
+def gains_label(setup: SimulationSetup) -> str:
+    """The gains that tell the compared laws apart, in mathtext: K_p, K_d for the PD laws,
+    K_ξ (and Γ when adapting, K_s with a robust term) for the sliding laws."""
+    c = setup.controller
+    g = c.gains
+    if c.case in ("io_pd", "computed_torque"):
+        return rf"$K_p = {c.kp:g}\,I$, $K_d = {c.kd:g}\,I$"
+    parts = [rf"$K_\xi = {_gain(g.k_xi)}$"]
+    if c.case in ("ac", "arc"):
+        parts.append(rf"$\Gamma = {_gain(g.gamma)}$")
+    if c.case in ("rc", "arc"):
+        parts.append(rf"$K_s = {_gain(g.k_s)}$")
+    return ", ".join(parts)
+
+
+def comparison_run(result: SimulationResult, label: str) -> ComparisonRun:
+    """The ‖e‖∞ and ‖u‖₂ curves of a run and how it ended, for :func:`comparison_figure`."""
+    return ComparisonRun(
+        label=label,
+        t=result.t,
+        e_inf=np.max(np.abs(result.error), axis=1),
+        u_norm=np.linalg.norm(result.u, axis=1),
+        outcome=result.outcome.kind,
+        failure_t=None if result.outcome.ok else result.outcome.t,
+    )
 
 
 def _slug(name: str) -> str:

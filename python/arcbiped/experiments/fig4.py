@@ -13,8 +13,6 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-import numpy as np
-
 from arcbiped.config import SimulationSetup
 from arcbiped.experiments.common import (
     ExperimentConfig,
@@ -24,7 +22,8 @@ from arcbiped.experiments.common import (
     write_json,
     write_text,
 )
-from arcbiped.experiments.fig3 import write_run_figures
+from arcbiped.experiments.compare import comparison_run
+from arcbiped.experiments.fig3 import run_title, write_run_figures
 from arcbiped.plotting import comparison_figure, save_figure
 
 __all__ = ["Fig4Config", "run_fig4", "variant_setups"]
@@ -77,13 +76,12 @@ def run_fig4(out: str | os.PathLike[str], config: Fig4Config | None = None) -> d
     if finer is not None:
         doc["convergence"] = convergence_report(by_name[main], finer)
     steps = cfg.steps
-    write_run_figures(by_name[main], out_dir, f"Fig. 4 ({main}, {steps} steps)")
-    curves = {
-        n: (r.t, np.max(np.abs(r.error), axis=1), np.linalg.norm(r.u, axis=1))
-        for n, r in by_name.items()
-    }
+    write_run_figures(by_name[main], out_dir, run_title("Fig. 4", by_name[main], f"ARC, {main}"))
+    curves = [comparison_run(r, n) for n, r in by_name.items()]
     save_figure(
-        comparison_figure(curves, f"ARC with and without the extra nonlinearity ({steps} steps)"),
+        comparison_figure(
+            curves, f"Fig. 4 — ARC with and without the extra nonlinearity, {steps} steps"
+        ),
         out_dir / "variants",
     )
     write_json(out_dir / "metrics.json", doc)

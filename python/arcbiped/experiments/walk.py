@@ -26,7 +26,7 @@ from arcbiped.config import (
     write_atomic,
 )
 from arcbiped.experiments.runner import run_one
-from arcbiped.plotting import plot_joints, plot_stick_figure, save_figure
+from arcbiped.plotting import case_name, plot_joints, plot_stick_figure, save_figure
 from arcbiped.simulation import SimulationResult
 
 __all__ = ["run_walk", "walk_setup", "world_skeletons"]
@@ -108,9 +108,11 @@ def run_walk(
     result.save_npz(npz)
     paths.append(npz)
 
-    names = Biped().joint_names
-    title = f"{c}: {result.outcome.kind}, {len(result.steps)} steps ({result.integrator})"
-    fig = plot_joints(result.t, result.q, result.q_des, result.impact_times, names, title)
+    title = (
+        f"Walk — {case_name(c)}: {result.outcome.kind.replace('_', ' ')}, "
+        f"{len(result.steps)} of {s.simulation.steps} steps ({result.integrator})"
+    )
+    fig = plot_joints(result.t, result.q, result.q_des, result.impact_times, title=title)
     paths += save_figure(fig, out_dir / "joints")
     times, points, segments = world_skeletons(result)
     fig = plot_stick_figure(points, segments, times, title=title)

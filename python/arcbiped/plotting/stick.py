@@ -8,6 +8,7 @@ from typing import Any
 import matplotlib as mpl
 import numpy as np
 from matplotlib.figure import Figure
+from matplotlib.lines import Line2D
 from numpy.typing import ArrayLike
 
 
@@ -17,7 +18,8 @@ def plot_stick_figure(
     times: ArrayLike | None = None,
     title: str | None = None,
 ) -> Figure:
-    """Poses of the robot in world coordinates, drawn in one 3-D axes (colour = time).
+    """Poses of the robot in world coordinates, drawn in one 3-D axes (colour = time), with
+    the ground line and one legend.
 
     :param points: (P, K, 3) world positions (m) of K joint points for P poses.
     :param segments: pairs of point indices joined by a line.
@@ -52,13 +54,23 @@ def plot_stick_figure(
         ax.set_yticks(np.round(np.linspace(lo[1] - 0.05, hi[1] + 0.05, 3), 2))
         # the ground line under the feet
         ax.plot([lo[0] - 0.05, hi[0] + 0.05], [0.0, 0.0], [0.0, 0.0], color="0.6", lw=0.8)
-    ax.set_xlabel("x (m)")
-    ax.set_ylabel("y (m)")
-    ax.set_zlabel("z (m)")
+    # labels padded away from the tick labels (the 3-D default overprints them)
+    ax.tick_params(labelsize=8)
+    ax.set_xlabel("x, walking direction (m)", labelpad=14)
+    ax.set_ylabel("y (m)", labelpad=10)
+    ax.set_zlabel("z, height (m)", labelpad=8)
     ax.view_init(elev=15, azim=-65)
     sm = mpl.cm.ScalarMappable(cmap=cmap, norm=mpl.colors.Normalize(*span))
     cax = fig.add_axes((0.9, 0.2, 0.02, 0.6))
-    fig.colorbar(sm, cax=cax, label="t (s)" if times is not None else "pose")
+    fig.colorbar(sm, cax=cax, label="time $t$ (s)" if times is not None else "pose index")
+    ax.legend(
+        handles=[
+            Line2D([], [], color=cmap(0.5), lw=1.2, label="robot pose (colour: time)"),
+            Line2D([], [], color="0.6", lw=0.8, label="ground, z = 0"),
+        ],
+        loc="upper left",
+        fontsize=8,
+    )
     if title:
         ax.set_title(title)
     return fig

@@ -24,6 +24,8 @@ matplotlib.use("Agg")
 import numpy as np
 import pyarrow as pa
 from matplotlib.figure import Figure
+from matplotlib.lines import Line2D
+from matplotlib.patches import Patch
 from numpy.typing import NDArray
 
 from arcbiped.sweep.sampling import Plan
@@ -149,18 +151,36 @@ def to_csv(rows: Sequence[dict[str, Any]]) -> str:
     return buf.getvalue()
 
 
+def cell_axis_label(plan: Plan) -> str:
+    """The x-axis label of the per-cell figures: the case and the swept setting paths."""
+    paths = [axis.path for axis in plan.spec.grid]
+    return "cell: controller case" + (f" and swept {', '.join(paths)}" if paths else "")
+
+
 def _cell_axes(fig: Figure, plan: Plan, ylabel: str) -> Any:
+    """One axes with a tick per cell, labelled with its case and swept values."""
     ax = fig.add_subplot()
     ax.set_xticks(range(len(plan.cells)))
     ax.set_xticklabels([c.label for c in plan.cells], rotation=30, ha="right", fontsize=8)
+    ax.set_xlim(-0.6, len(plan.cells) - 0.4)
+    ax.set_xlabel(cell_axis_label(plan))
     ax.set_ylabel(ylabel)
     ax.grid(axis="y", alpha=0.3)
     return ax
 
 
+def _case_legend(ax: Any, cases: Sequence[str], extra: Sequence[Any] = ()) -> None:
+    """The figure's one legend: the colour of each case (and any ``extra`` handles)."""
+    handles = [
+        Patch(facecolor=_CASE_COLORS.get(c, "tab:red"), alpha=0.8, label=c)
+        for c in dict.fromkeys(cases)
+    ]
+    ax.legend(handles=[*handles, *extra], fontsize=8, loc="best")
+
+
 def success_figure(rows: Sequence[dict[str, Any]], plan: Plan) -> Figure:
     fig = Figure(figsize=(max(5.0, 0.6 * len(rows) + 2.0), 4.0), layout="constrained")
-    ax = _cell_axes(fig, plan, "success rate")
+    ax = _cell_axes(fig, plan, "success rate (fraction of runs completed)")
     x = np.arange(len(rows))
     rate = np.array([r["success_rate"] for r in rows])
     err = np.array(
@@ -172,7 +192,11 @@ def success_figure(rows: Sequence[dict[str, Any]], plan: Plan) -> Figure:
     colors = [_CASE_COLORS.get(r["case"], "tab:red") for r in rows]
     ax.bar(x, rate, color=colors, yerr=err, capsize=3)
     ax.set_ylim(0.0, 1.05)
-    ax.set_title(f"{plan.spec.name}: success rate per cell ({plan.spec.samples} runs, 95 % CI)")
+    interval = Line2D([], [], color="k", marker="_", ms=8, label="95 % Wilson interval")
+    _case_legend(ax, [r["case"] for r in rows], [interval])
+    ax.set_title(
+        f"{plan.spec.name}: success rate per cell ({plan.spec.samples} runs per cell, 95 % CI)"
+    )
     return fig
 
 
@@ -192,7 +216,10 @@ def distribution_figure(
             positions.append(cell.index)
             colors.append(_CASE_COLORS.get(cell.case, "tab:red"))
     if data:
-        parts = ax.boxplot(data, positions=positions, widths=0.6, patch_artist=True)
+        # manage_ticks=False: keep the cell labels of _cell_axes (not the bare positions)
+        parts = ax.boxplot(
+            data, positions=positions, widths=0.6, patch_artist=True, manage_ticks=False
+        )
         for patch, color in zip(parts["boxes"], colors, strict=True):
             patch.set_facecolor(color)
             patch.set_alpha(0.6)
@@ -200,7 +227,8 @@ def distribution_figure(
             ax.set_yscale("log")
     else:
         ax.text(0.5, 0.5, "no completed run", transform=ax.transAxes, ha="center")
-    ax.set_xlim(-0.6, len(plan.cells) - 0.4)
+    box = Patch(facecolor="white", edgecolor="k", label="box: quartiles, line: median")
+    _case_legend(ax, [c.case for c in plan.cells], [box])
     ax.set_title(title)
     return fig
 
@@ -238,8 +266,8 @@ def write_summary(results: pa.Table, plan: Plan, out: Path, figures: bool = True
                 results,
                 plan,
                 "final_error_inf",
-                "final ‖e‖∞ (rad)",
-                "final tracking error of the completed runs",
+                r"$\|e\|_\infty$ at the last sample (rad)",
+                "Final tracking error (final_error_inf) of the completed runs",
             ),
             fig_dir,
             "tracking_error",
@@ -249,8 +277,8 @@ def write_summary(results: pa.Table, plan: Plan, out: Path, figures: bool = True
                 results,
                 plan,
                 "beta_error_final",
-                "final ‖β̂ − β‖ (kg)",
-                "final parameter error of the completed runs",
+                r"$\|\hat\beta - \beta\|_2$ at the last sample (kg)",
+                "Final parameter error (beta_error_final) of the completed runs",
             ),
             fig_dir,
             "parameter_error",
