@@ -36,7 +36,7 @@ from arcbiped.plotting.style import JOINT_NAMES
 
 ROOT = Path(__file__).resolve().parent.parent
 UNIT = re.compile(r"\((rad|s|N·m|kg|m|J|fraction[^)]*)\)")
-SNAKE = re.compile(r"\b[a-z]+_[a-z_]+\b")
+SNAKE = re.compile(r"\w_\w")
 
 N = 400
 T = np.linspace(0.06, 1.26, N)
@@ -171,12 +171,17 @@ def test_comparison_marks_failures_and_names_gains() -> None:
         runs.append(
             ComparisonRun(label, T[:n], np.geomspace(0.2, 1e-3, n), np.linspace(139, 20, n),
                           outcome="step_too_long" if k == 0 else "completed",
-                          failure_t=float(T[n - 1]) if k == 0 else None)
+                          failure_t=float(T[n - 1]) if k == 0 else None,
+                          step_end_t=IMPACTS[:k + 1], step_end_e=[0.05, 0.01][:k + 1])
         )  # fmt: skip
     fig = comparison_figure(runs, "Cases 1–4 — 3 steps")
     check_common(fig, fig.axes)
-    ax_e, ax_u = fig.axes
+    ax_e, ax_s, ax_u = fig.axes
     assert ax_e.get_yscale() == "log"
+    assert ax_s.get_yscale() == "log"
+    per_step = [line for line in ax_s.get_lines() if line.get_marker() not in ("None", "")]
+    assert [list(line.get_xdata()) for line in per_step] == [IMPACTS[:1], IMPACTS]
+    assert len({line.get_marker() for line in per_step}) == 2
     texts = legend_texts(fig)
     assert any("K_\\xi = 60" in t for t in texts)
     assert any("step too long at t = " in t for t in texts)
@@ -218,6 +223,8 @@ def test_stick_figure_axis_labels_clear_of_ticks() -> None:
     for axis in (ax.xaxis, ax.yaxis, ax.zaxis):
         assert UNIT.search(axis.label.get_text())
         label_box = axis.label.get_window_extent(renderer)
+        assert fig.bbox.contains(label_box.x0, label_box.y0), axis.label.get_text()
+        assert fig.bbox.contains(label_box.x1, label_box.y1), axis.label.get_text()
         for tick in axis.get_ticklabels():
             if tick.get_text():
                 assert not label_box.overlaps(tick.get_window_extent(renderer)), (

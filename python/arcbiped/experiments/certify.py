@@ -34,7 +34,7 @@ from arcbiped.plotting.save import save_figure
 __all__ = ["CertifyRun", "lyapunov_figure", "run_certify", "write_certificate"]
 
 _LABELS = {
-    "paper": "paper's bound as printed (k_t3 = min(k3, λ_ξ))",
+    "paper": r"paper's bound as printed ($k_{t3} = \min(k_3, \lambda_\xi)$)",
     "composite": "corrected composite bound",
 }
 
@@ -53,9 +53,10 @@ def lyapunov_figure(cert: Certificate, title: str | None = None) -> Figure:
         panels.append(
             LyapunovPanel(
                 label=f"{_LABELS.get(rc.name, rc.name)} — {_word(rc.holds)}\n"
-                f"σ = {rc.sigma:.3g}, "
-                f"k_t3 = {rc.bounds.kt3:.3g} s⁻¹, δ_max = {rc.bounds.delta_max:.3g}, "
-                f"(C6) margin {rc.margin:.3g} s⁻¹, "
+                rf"$\sigma$ = {rc.sigma:.3g}, "
+                rf"$k_{{t3}}$ = {rc.bounds.kt3:.3g} s$^{{-1}}$, "
+                rf"$\delta_{{\max}}$ = {rc.bounds.delta_max:.3g}, "
+                rf"(C6) margin {rc.margin:.3g} s$^{{-1}}$, "
                 f"(45) violations {rc.violations_45}/{len(rc.steps_45)}",
                 t=tr.t,
                 v=tr.v,
@@ -71,8 +72,8 @@ def lyapunov_figure(cert: Certificate, title: str | None = None) -> Figure:
     if title is None:
         omega = "—" if cert.omega_c is None else f"{cert.omega_c:g}"
         title = (
-            f"Theorem 1: V_t along the run (ω_c = {omega}, k_ξ = {cert.k_xi:g}; "
-            f"{cert.steps} steps, {cert.outcome})"
+            rf"Theorem 1: $V_t$ along the run ($\omega_c$ = {omega}, $k_\xi$ = {cert.k_xi:g}; "
+            f"{cert.steps} steps, {cert.outcome.replace('_', ' ')})"
         )
     return plot_lyapunov(panels, cert.paper.trace.pre_impact_t, title)
 

@@ -122,6 +122,8 @@ def comparison_run(result: SimulationResult, label: str) -> ComparisonRun:
         u_norm=np.linalg.norm(result.u, axis=1),
         outcome=result.outcome.kind,
         failure_t=None if result.outcome.ok else result.outcome.t,
+        step_end_t=result.impact_times,
+        step_end_e=[s["final_error_inf"] for s in result.metrics["steps"]],
     )
 
 

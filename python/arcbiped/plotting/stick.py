@@ -29,7 +29,7 @@ def plot_stick_figure(
     npose = pts.shape[0]
     tt = np.arange(npose, dtype=np.float64) if times is None else np.asarray(times, float)
     fig = Figure(figsize=(11, 6))
-    ax: Any = fig.add_axes((0.0, 0.0, 0.88, 0.95), projection="3d")
+    ax: Any = fig.add_axes((0.02, 0.06, 0.84, 0.86), projection="3d")
     span = (float(tt.min()), float(tt.max())) if npose else (0.0, 1.0)
     width = span[1] - span[0] or 1.0
     cmap = mpl.colormaps["viridis"]
@@ -50,7 +50,7 @@ def plot_stick_figure(
         ax.set_ylim(lo[1] - 0.1, hi[1] + 0.1)
         ax.set_zlim(0.0, max(hi[2], 0.1) + 0.05)
         extent = np.maximum(hi - lo, 1e-3) + np.array([0.1, 0.2, 0.05])
-        ax.set_box_aspect(tuple(extent / extent.max()), zoom=1.25)
+        ax.set_box_aspect(tuple(extent / extent.max()), zoom=1.05)
         ax.set_yticks(np.round(np.linspace(lo[1] - 0.05, hi[1] + 0.05, 3), 2))
         # the ground line under the feet
         ax.plot([lo[0] - 0.05, hi[0] + 0.05], [0.0, 0.0], [0.0, 0.0], color="0.6", lw=0.8)

@@ -74,6 +74,9 @@ RUN_STYLES: tuple[str | tuple[int, tuple[int, ...]], ...] = (
     (0, (1, 1)),
 )
 
+#: Markers for several runs' per-step values.
+MARKERS = ("o", "s", "^", "D", "v", "P", "X")
+
 
 def joint_title(i: int, names: Sequence[str] | None = None) -> str:
     """Panel title of joint i (0-based): "$q_3$: stance ankle pitch"."""

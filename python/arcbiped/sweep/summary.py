@@ -179,7 +179,7 @@ def _case_legend(ax: Any, cases: Sequence[str], extra: Sequence[Any] = ()) -> No
 
 
 def success_figure(rows: Sequence[dict[str, Any]], plan: Plan) -> Figure:
-    fig = Figure(figsize=(max(5.0, 0.6 * len(rows) + 2.0), 4.0), layout="constrained")
+    fig = Figure(figsize=(max(7.0, 0.6 * len(rows) + 2.0), 4.5), layout="constrained")
     ax = _cell_axes(fig, plan, "success rate (fraction of runs completed)")
     x = np.arange(len(rows))
     rate = np.array([r["success_rate"] for r in rows])
@@ -203,7 +203,7 @@ def success_figure(rows: Sequence[dict[str, Any]], plan: Plan) -> Figure:
 def distribution_figure(
     results: pa.Table, plan: Plan, column: str, ylabel: str, title: str
 ) -> Figure:
-    fig = Figure(figsize=(max(5.0, 0.6 * len(plan.cells) + 2.0), 4.0), layout="constrained")
+    fig = Figure(figsize=(max(7.0, 0.6 * len(plan.cells) + 2.0), 4.5), layout="constrained")
     ax = _cell_axes(fig, plan, ylabel)
     cell_idx = _column(results, "cell_index")
     ok = _column(results, "success").astype(bool)
@@ -267,7 +267,7 @@ def write_summary(results: pa.Table, plan: Plan, out: Path, figures: bool = True
                 plan,
                 "final_error_inf",
                 r"$\|e\|_\infty$ at the last sample (rad)",
-                "Final tracking error (final_error_inf) of the completed runs",
+                "Final tracking error of the completed runs",
             ),
             fig_dir,
             "tracking_error",
@@ -278,7 +278,7 @@ def write_summary(results: pa.Table, plan: Plan, out: Path, figures: bool = True
                 plan,
                 "beta_error_final",
                 r"$\|\hat\beta - \beta\|_2$ at the last sample (kg)",
-                "Final parameter error (beta_error_final) of the completed runs",
+                "Final parameter error of the completed runs",
             ),
             fig_dir,
             "parameter_error",
