@@ -33,7 +33,9 @@ def _assert_files(out: Path, stems: list[str]) -> None:
 
 def test_fig3_writes_figures_metrics_config_and_converges(tmp_path: Path) -> None:
     doc = run_fig3(tmp_path, Fig3Config(steps=1))
-    _assert_files(tmp_path, ["tracking", "tracking_error", "estimates", "torques"])
+    _assert_files(
+        tmp_path, ["tracking", "tracking_error", "tracking_error_log", "estimates", "torques"]
+    )
     saved = json.loads((tmp_path / "metrics.json").read_text())
     assert saved == json.loads(json.dumps(doc))
     arc = saved["cases"]["arc"]
