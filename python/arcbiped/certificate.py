@@ -310,7 +310,7 @@ class LyapunovTrace:
     v: FloatArray
     #: T_k, k = 1..K+1 (s): the run start and the impact instants.
     post_impact_t: FloatArray
-    #: V_t(T_k⁺) (from the reset map at the recorded pre-impact rows).
+    #: V_t(T_k⁺) (from the jump map at the recorded pre-impact rows).
     post_impact_v: FloatArray
     #: T_{k+1}, k = 1..K (s).
     pre_impact_t: FloatArray
@@ -385,7 +385,7 @@ class RateCertificate:
     #: Continuous-phase check with ε, and with ε = 0 (pure decay at k_t3).
     continuous: ContinuousCheck
     continuous_no_eps: ContinuousCheck
-    #: Relative mismatch of the last V_t(T⁺) from the reset map vs the recorded row.
+    #: Relative mismatch of the last V_t(T⁺) from the jump map vs the recorded row.
     final_post_impact_mismatch: float | None
     #: V_t along the run under this bound's Lyapunov function.
     trace: LyapunovTrace

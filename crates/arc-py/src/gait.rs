@@ -1,9 +1,9 @@
 //! `arcbiped._native.Gait`: the reference gait of a setup (binding of `biped_dyn::gait::Gait`
-//! with the real impact map `ImpactReset` of the setup's robot geometry).
+//! with the real impact map `EstimatedImpactMap` of the setup's robot geometry).
 
 use biped_dyn::NDOF;
 use biped_dyn::gait::{Gait, GaitError};
-use biped_dyn::simulation::{ImpactReset, Setup};
+use biped_dyn::simulation::{EstimatedImpactMap, Setup};
 use numpy::{PyArray1, PyArray2};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -25,7 +25,7 @@ fn gait_err(py: Python<'_>, err: &GaitError) -> PyErr {
 #[pyclass(module = "arcbiped._native", name = "Gait")]
 pub struct PyGait {
     gait: Gait,
-    reset: ImpactReset,
+    reset: EstimatedImpactMap,
 }
 
 #[pymethods]
@@ -40,7 +40,7 @@ impl PyGait {
         let gait = s.build_gait().map_err(|e| setup_err(py, &e, ""))?;
         Ok(Self {
             gait,
-            reset: ImpactReset::new(s.robot),
+            reset: EstimatedImpactMap::new(s.robot),
         })
     }
 

@@ -7,7 +7,9 @@
 
 use arc_core::control::IoPd;
 use biped_dyn::gait::{Gait, GaitOptions, NominalGaitSpec};
-use biped_dyn::simulation::{ImpactReset, InitialCondition, Plant, SimulationConfig, simulate};
+use biped_dyn::simulation::{
+    EstimatedImpactMap, InitialCondition, Plant, SimulationConfig, simulate,
+};
 use biped_dyn::{BipedParams, Side, StanceModel};
 
 fn list(v: &[f64]) -> String {
@@ -23,7 +25,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         .unwrap_or(20);
     let params = BipedParams::paper();
     let options = GaitOptions::default();
-    let new_gait = |reset: &mut ImpactReset| {
+    let new_gait = |reset: &mut EstimatedImpactMap| {
         Gait::new(
             params,
             NominalGaitSpec::default(),
@@ -33,7 +35,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             reset,
         )
     };
-    let mut reset = ImpactReset::new(params);
+    let mut reset = EstimatedImpactMap::new(params);
     let mut gait = new_gait(&mut reset)?;
     let mut plant = Plant::new(params, None, None)?;
     let mut controller =

@@ -6,7 +6,7 @@ use arc_core::control::AdaptiveRobustControl;
 use arc_core::control::uncertainty::BaselineUnmodeled;
 use biped_dyn::gait::{Gait, GaitOptions, NominalGaitSpec};
 use biped_dyn::simulation::{
-    ControlTiming, ImpactReset, IntegratorChoice, Plant, SimulationConfig, simulate,
+    ControlTiming, EstimatedImpactMap, IntegratorChoice, Plant, SimulationConfig, simulate,
 };
 use biped_dyn::{BipedParams, NDOF, Side, StanceModel};
 
@@ -20,7 +20,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     };
     let params = BipedParams::paper();
     let gains = biped_dyn::simulation::paper::paper_gains();
-    let mut reset = ImpactReset::new(params);
+    let mut reset = EstimatedImpactMap::new(params);
     let mut gait = Gait::new(
         params,
         NominalGaitSpec::default(),

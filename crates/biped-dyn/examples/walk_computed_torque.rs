@@ -3,7 +3,9 @@
 
 use arc_core::control::IoPd;
 use biped_dyn::gait::{Gait, GaitOptions, NominalGaitSpec};
-use biped_dyn::simulation::{ImpactReset, InitialCondition, Plant, SimulationConfig, simulate};
+use biped_dyn::simulation::{
+    EstimatedImpactMap, InitialCondition, Plant, SimulationConfig, simulate,
+};
 use biped_dyn::{BipedParams, Side, StanceModel};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
@@ -13,7 +15,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         .transpose()?
         .unwrap_or(20);
     let params = BipedParams::paper();
-    let mut reset = ImpactReset::new(params);
+    let mut reset = EstimatedImpactMap::new(params);
     let mut gait = Gait::new(
         params,
         NominalGaitSpec::default(),

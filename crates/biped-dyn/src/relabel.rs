@@ -39,7 +39,7 @@
 //!
 //! The relabeling depends on the joint angles only (the same formulas for either stance side and
 //! any geometry); `params` and `side` are taken so that callers use one signature for the whole
-//! reset map, and the mirror consistency relabel(D q) = D relabel(q) is tested.
+//! impact map, and the mirror consistency relabel(D q) = D relabel(q) is tested.
 
 use arc_core::DynamicsError;
 use arc_core::error::check_vector;

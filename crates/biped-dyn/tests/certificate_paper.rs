@@ -44,7 +44,7 @@ fn paper_gains_are_not_certified_and_the_trace_is_checked() {
     let analysis = analyze(&setup, &result, &options).unwrap();
     let cert = certify_analysis(&setup, &result, &analysis, &options).unwrap();
 
-    // the plan makes Δ_z(τ, 0, β̂_π) = 0; the replayed reset map reproduces the recorded run
+    // the plan makes Δ_z(τ, 0, β̂_π) = 0; the replayed jump map reproduces the recorded run
     assert!(
         cert.nominal_residual_max < 1e-10,
         "{}",

@@ -1,4 +1,4 @@
-//! The per-step joint reference (gait::reference) with test-only reset maps that are exactly
+//! The per-step joint reference (gait::reference) with test-only planner impact maps that are exactly
 //! mirror-consistent: `Relabel` is the pure leg relabeling of MODEL.md §2.2 (steps 4–5: knee and
 //! hip permutation, new ankle angles = ZXY Euler angles of the old swing shank, new ankle rates
 //! from its angular velocity) with zero impact loss; `MassScaled` multiplies the relabeled rates
@@ -14,7 +14,7 @@ use arc_core::algorithms::{body_angular_velocity_world, body_rotation_world};
 use arc_core::{DynamicsError, Workspace};
 use biped_dyn::gait::{
     Gait, GaitError, GaitOptions, NominalGaitSpec, NominalPlan, PlanOptions, PlanViolation,
-    ResetMap,
+    PlannerImpactMap,
 };
 use biped_dyn::model::body;
 use biped_dyn::{Biped, BipedParams, NDOF, NPARAMS, PAPER_MASSES, Side, mirror};
@@ -77,7 +77,7 @@ fn zxy(r: &Matrix3<f64>) -> [f64; 3] {
     ]
 }
 
-impl ResetMap for StandIn {
+impl PlannerImpactMap for StandIn {
     type Error = DynamicsError;
 
     fn positions(&mut self, side: Side, q: &[f64; NDOF]) -> Result<[f64; NDOF], DynamicsError> {

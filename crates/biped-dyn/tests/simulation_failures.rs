@@ -15,9 +15,9 @@ mod simulation_common;
 
 use arc_core::control::{ControlError, Controller, ReferenceSample};
 use biped_dyn::simulation::{
-    ControllerCase, FailureKind, FailureLimits, ImpactReset, InitialCondition, IntegratorChoice,
-    Outcome, Plant, Setup, SetupError, SimulationConfig, SimulationFailure, SimulationResult,
-    SimulationSetupError, UnmodeledSpec, simulate,
+    ControllerCase, EstimatedImpactMap, FailureKind, FailureLimits, InitialCondition,
+    IntegratorChoice, Outcome, Plant, Setup, SetupError, SimulationConfig, SimulationFailure,
+    SimulationResult, SimulationSetupError, UnmodeledSpec, simulate,
 };
 use biped_dyn::{NDOF, Side};
 use simulation_common::{ConstantTorque, paper_biped};
@@ -60,7 +60,7 @@ fn passive_run(limits: FailureLimits, arm: f64) -> SimulationResult {
     setup.gait.options.guard_arm_fraction = arm;
     let mut plant = setup.build_plant().unwrap();
     let mut gait = setup.build_gait().unwrap();
-    let mut reset = ImpactReset::new(setup.robot);
+    let mut reset = EstimatedImpactMap::new(setup.robot);
     let config = SimulationConfig {
         steps: 1,
         initial: InitialCondition::on_reference(0.15),
@@ -193,7 +193,7 @@ fn swing_foot_held_up_makes_the_step_too_long() {
     let setup = ct_setup();
     let mut plant = setup.build_plant().unwrap();
     let mut gait = setup.build_gait().unwrap();
-    let mut reset = ImpactReset::new(setup.robot);
+    let mut reset = EstimatedImpactMap::new(setup.robot);
     let mut ctrl = FootUp(setup.build_controller().unwrap());
     let config = SimulationConfig {
         steps: 1,
@@ -244,7 +244,7 @@ fn negative_rtol_is_a_setup_error() {
     // and the same through simulate() directly, before anything is integrated
     let mut plant = Plant::new(setup.robot, None, None).unwrap();
     let mut gait = setup.build_gait().unwrap();
-    let mut reset = ImpactReset::new(setup.robot);
+    let mut reset = EstimatedImpactMap::new(setup.robot);
     let err = simulate(
         &mut plant,
         &mut ConstantTorque::zero(),

@@ -47,7 +47,7 @@ fn observed(setup: &Setup) -> (SimulationResult, Sequence) {
     let mut plant = setup.build_plant().expect("plant");
     let mut controller = setup.build_controller().expect("controller");
     let mut gait = setup.build_gait().expect("gait");
-    let mut reset = biped_dyn::simulation::ImpactReset::new(setup.robot);
+    let mut reset = biped_dyn::simulation::EstimatedImpactMap::new(setup.robot);
     let mut sequence = Sequence::default();
     let result = run_hybrid(
         &mut RigidPlant::new(&mut plant),
@@ -81,7 +81,7 @@ fn simulate_is_the_rigid_plant_through_the_one_loop() {
     let mut plant = setup.build_plant().expect("plant");
     let mut controller = setup.build_controller().expect("controller");
     let mut gait = setup.build_gait().expect("gait");
-    let mut reset = biped_dyn::simulation::ImpactReset::new(setup.robot);
+    let mut reset = biped_dyn::simulation::EstimatedImpactMap::new(setup.robot);
     let direct = simulate(
         &mut plant,
         controller.as_mut(),

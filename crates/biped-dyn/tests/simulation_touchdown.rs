@@ -14,7 +14,7 @@ mod simulation_common;
 use biped_dyn::gait::GaitOptions;
 use biped_dyn::integrator::{IntegrateOptions, Outcome, integrate_until};
 use biped_dyn::simulation::{
-    ClosedLoop, ControllerCase, ImpactReset, InitialCondition, IntegratorChoice, Setup,
+    ClosedLoop, ControllerCase, EstimatedImpactMap, InitialCondition, IntegratorChoice, Setup,
     UnmodeledSpec,
 };
 use biped_dyn::{NDOF, Side, mode_of};
@@ -46,7 +46,7 @@ fn touchdown_is_on_the_ground_and_bracketed_within_1e_10_s() {
     let mut controller = setup.build_controller().expect("controller");
     assert_eq!(controller.state_len(), 0);
     let mut gait = setup.build_gait().expect("gait");
-    let mut reset = ImpactReset::new(setup.robot);
+    let mut reset = EstimatedImpactMap::new(setup.robot);
     let t0 = setup.simulation.initial.start_phase * gait.period();
     let (mut q, mut qd, mut qdd) = ([0.0; NDOF], [0.0; NDOF], [0.0; NDOF]);
     gait.sample(t0, &mut q, &mut qd, &mut qdd).unwrap();

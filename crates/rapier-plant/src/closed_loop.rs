@@ -50,9 +50,9 @@ use arc_core::control::{Controller, ReferenceSample};
 use biped_dyn::gait::Gait;
 use biped_dyn::simulation::hybrid_loop::{Stop, failure};
 use biped_dyn::simulation::{
-    ControlTiming, FailureKind, HybridPlant, Impact, ImpactReset, IntegratorChoice, LoopObserver,
-    Phase, Sample, Setup, SimulationConfig, SimulationResult, SimulationSetupError, Touchdown,
-    measure, run_hybrid,
+    ControlTiming, EstimatedImpactMap, FailureKind, HybridPlant, Impact, IntegratorChoice,
+    LoopObserver, Phase, Sample, Setup, SimulationConfig, SimulationResult, SimulationSetupError,
+    Touchdown, measure, run_hybrid,
 };
 use biped_dyn::{ImpactOutcome, NDOF, NPARAMS, Side, impact_map};
 use nalgebra::Vector3;
@@ -721,7 +721,7 @@ pub fn walk_on_rapier_observed(
 ) -> Result<WalkResult, WalkError> {
     let mut controller = setup.build_controller()?;
     let mut gait: Gait = setup.build_gait()?;
-    let mut reset = ImpactReset::new(setup.robot);
+    let mut reset = EstimatedImpactMap::new(setup.robot);
     let unmodeled = if options.unmodeled {
         setup.build_unmodeled()?
     } else {

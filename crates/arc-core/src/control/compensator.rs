@@ -26,7 +26,7 @@ use crate::stability::hurwitz::ITERATIONS_PER_ROW;
 use crate::stability::spectral_abscissa;
 
 /// The linear compensator (A_c, B_c, C_c, D_c), all n × n, with preallocated work buffers so
-/// that [`Compensator::evaluate`] and [`Compensator::reset_state`] never allocate.
+/// that [`Compensator::evaluate`] and [`Compensator::reset_at_step_start`] never allocate.
 #[derive(Clone, Debug)]
 pub struct Compensator {
     /// Number of joints n = compensator order n_c.
@@ -289,7 +289,7 @@ impl Compensator {
     ///
     /// # Errors
     /// [`ControlError::Dynamics`] when a slice has the wrong length or a non-finite entry.
-    pub fn reset_state(
+    pub fn reset_at_step_start(
         &mut self,
         e: &[f64],
         ed: &[f64],
@@ -329,7 +329,7 @@ mod tests {
     fn xi_after_reset(c: &mut Compensator, e: &[f64], ed: &[f64]) -> f64 {
         let n = c.ndof();
         let mut xc = vec![0.0; n];
-        c.reset_state(e, ed, &mut xc).unwrap();
+        c.reset_at_step_start(e, ed, &mut xc).unwrap();
         let zeros = vec![0.0; n];
         c.evaluate(&xc, e, ed, &zeros, &zeros).unwrap();
         c.xi().iter().fold(0.0_f64, |m, v| m.max(v.abs()))
@@ -348,7 +348,7 @@ mod tests {
         let e = [0.2; 9];
         let ed = [0.3; 9];
         let mut xc = [0.0; 9];
-        c.reset_state(&e, &ed, &mut xc).unwrap();
+        c.reset_at_step_start(&e, &ed, &mut xc).unwrap();
         for v in xc {
             assert!((v - (-0.3 - 20.0 * 0.2)).abs() < 1e-15);
         }

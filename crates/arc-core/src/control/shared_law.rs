@@ -357,7 +357,7 @@ impl<M: LinearInParameters + Send> Controller for SharedLaw<M> {
         let n = self.n;
         self.load_errors(q, qd, reference, state)?;
         self.comp
-            .reset_state(self.e.as_slice(), self.ed.as_slice(), &mut state[..n])
+            .reset_at_step_start(self.e.as_slice(), self.ed.as_slice(), &mut state[..n])
     }
 
     /// β̂_used from the state: π(β̂) for ARC, β̂ for AC, β̂(0) for RC. False when `state` or

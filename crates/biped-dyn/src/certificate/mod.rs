@@ -4,7 +4,7 @@
 //! choices and what this does and does not prove: `docs/theorem1.md`.
 //!
 //! - [`mass_bounds`]: k_m, k_M over the walking region (reference ± error envelope).
-//! - [`reset_map`]: Δ_z around the simulated impacts (replayed plan), L_T, L_x, L_β, k_T.
+//! - [`jump_map`]: Δ_z around the simulated impacts (replayed plan), L_T, L_x, L_β, k_T.
 //! - [`trace`]: V_t along the run, V_t(T_k⁺), (45) step by step, continuous-phase check.
 //! - [`report`](mod@report): Markdown and JSON text of a [`Certificate`].
 //!
@@ -15,10 +15,10 @@
 //! multiples of I) so the search can use the per-joint 2 × 2 block; the best point is re-checked
 //! on the full 18 × 18 equation.
 
+pub mod jump_map;
 pub mod mass_bounds;
 /// Markdown and JSON text of a certificate.
 pub mod report;
-pub mod reset_map;
 pub mod trace;
 
 use std::collections::HashMap;
@@ -36,8 +36,8 @@ use crate::NDOF;
 use crate::gait::GaitError;
 use crate::simulation::{Setup, SetupError, SimulationResult};
 
+pub use jump_map::{ImpactContext, JumpJacobian, JumpSpreads, replay_impacts, sample_jacobians};
 pub use mass_bounds::{MassBounds, RegionSampling, walking_region_mass_bounds};
-pub use reset_map::{ImpactContext, JumpJacobian, JumpSpreads, replay_impacts, sample_jacobians};
 pub use trace::{
     ContinuousCheck, LyapunovTrace, Step45, TraceWeights, check_45, check_continuous,
     lyapunov_trace,
@@ -177,7 +177,7 @@ pub struct RateCertificate {
     pub continuous_no_eps: ContinuousCheck,
     /// The trace's post-impact sequence (T_k, V(T_k⁺)).
     pub post_impact: Vec<(f64, f64)>,
-    /// Consistency of the replayed reset map with the recorded final post-impact row.
+    /// Consistency of the replayed jump map with the recorded final post-impact row.
     pub final_post_impact_mismatch: Option<f64>,
 }
 

@@ -7,7 +7,7 @@
 //! Per row: e = q − q_d, ė = q̇ − q̇_d, x_c from the controller state, ξ = ė + C_c x_c + D_c e,
 //! z′ = (σ x_c, e), V_z = z′ᵀP′z′, V_ξ = ½ξᵀM(q)ξ with the true M. V_t(1)⁺ is the first row
 //! (after the initial reset, ξ = 0). V_t(k+1)⁺ = V_z(Δ_z′(T_{k+1}, x⁻, β)) from the recorded
-//! pre-impact row through the replayed reset map (intermediate post-impact rows are not
+//! pre-impact row through the replayed jump map (intermediate post-impact rows are not
 //! recorded); the last one is compared with the recorded final post-impact row.
 
 use arc_core::stability::TheoremBounds;
@@ -17,7 +17,7 @@ use crate::simulation::SimulationResult;
 use crate::{Biped, BipedParams, NDOF, Side};
 
 use super::CertificateError;
-use super::reset_map::{ImpactContext, delta_z};
+use super::jump_map::{ImpactContext, delta_z};
 
 /// The Lyapunov function's coordinates and weights.
 #[derive(Clone, Debug, PartialEq)]
@@ -60,7 +60,7 @@ fn quad(p: &DMatrix<f64>, z: &DVector<f64>) -> f64 {
 }
 
 /// Computes the trace of `result` (robot `params`, impacts `contexts` from
-/// [`super::reset_map::replay_impacts`]).
+/// [`super::jump_map::replay_impacts`]).
 ///
 /// # Errors
 /// Dynamics or reset-map errors.

@@ -95,9 +95,9 @@ pub enum GaitError {
     /// The dynamics layer (forward kinematics) rejected an input.
     #[error(transparent)]
     Dynamics(#[from] DynamicsError),
-    /// The reset map failed.
-    #[error("reset map ({stage}) failed: {source}")]
-    ResetMap {
+    /// The planner impact map failed.
+    #[error("planner impact map ({stage}) failed: {source}")]
+    PlannerImpactMap {
         /// "positions" or "velocities".
         stage: &'static str,
         /// The implementation's error.

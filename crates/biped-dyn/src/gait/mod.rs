@@ -1,7 +1,7 @@
 //! The reference gait q_d(t) of MODEL.md §3 (design §3.2): one Bezier polynomial per joint and
 //! step on a global clock, fitted to a nominal task-space gait by inverse kinematics, with the
 //! first two coefficients of every step recomputed at each actual impact from the current mass
-//! estimate β̂ so that the reference respects the *estimated* reset map.
+//! estimate β̂ so that the reference respects the *estimated* planner impact map.
 //!
 //! Conventions: `docs/conventions.md` (world frame x forward, y left, z up, origin at the stance
 //! ankle; joint order q1..q9 of Design C; mirror D = diag(−1, −1, 1, 1, 1, −1, −1, 1, 1)).
@@ -17,9 +17,9 @@
 //! - [`reference`](mod@reference): the [`Gait`] object on the global clock, advanced only at actual impacts,
 //!   with the reset-consistent coefficients α_{k+1,0}, α_{k+1,1}.
 //!
-//! # What the planner needs from the reset map
+//! # What the planner needs from the planner impact map
 //! The impact map and the leg relabeling are written elsewhere; the planner only needs the two
-//! halves of Δ = (Δ_q, Δ_q̇) for a given pre-impact stance side, expressed by [`ResetMap`].
+//! halves of Δ = (Δ_q, Δ_q̇) for a given pre-impact stance side, expressed by [`PlannerImpactMap`].
 
 pub mod bezier;
 mod error;
@@ -37,7 +37,7 @@ pub use task_space::{NominalGaitSpec, NominalTaskGait, TaskPose, TaskRate};
 
 use crate::{NDOF, NPARAMS, Side};
 
-/// The reset map Δ as the planner sees it (MODEL.md §2.2 steps 3–5): position relabeling Δ_q
+/// The planner impact map Δ as the planner sees it (MODEL.md §2.2 steps 3–5): position relabeling Δ_q
 /// and the velocity map Δ_q̇ (rigid impact followed by relabeling), both for an impact that ends
 /// a step whose stance leg is `side`. The returned state is in the coordinates of the *new*
 /// stance side (`side.other()`).
@@ -45,8 +45,8 @@ use crate::{NDOF, NPARAMS, Side};
 /// The lead implements this with the real `impact_map` / `relabel_positions`; tests use
 /// stand-ins. Implementations must be mirror-consistent for the left and right plans to stay
 /// exact mirror images: Δ(Right, D q, D q̇) = D Δ(Left, q, q̇).
-pub trait ResetMap {
-    /// The implementation's error (boxed into [`GaitError::ResetMap`] by the planner).
+pub trait PlannerImpactMap {
+    /// The implementation's error (boxed into [`GaitError::PlannerImpactMap`] by the planner).
     type Error: std::error::Error + Send + Sync + 'static;
 
     /// Δ_q: the post-impact joint angles q⁺ (9, rad, new stance side) of the pre-impact

@@ -14,7 +14,7 @@
 //!   α_{k+1,1} = α_{k+1,0} + (T_s/M) Δ_q̇(b_k(1), b_k′(1)/T_s; β̂),
 //!   so that b_{k+1}(0) = Δ_q(b_k(1)) and b_{k+1}′(0)/T_s = Δ_q̇(b_k(1), b_k′(1)/T_s; β̂): the
 //!   zero-error pre-impact state at the planned instant maps to zero post-impact error under the
-//!   *estimated* reset map, Δ_z(τ_{k+1}, 0, β̂) = 0. (b_k(1) = α_{k,M} and
+//!   *estimated* planner impact map, Δ_z(τ_{k+1}, 0, β̂) = 0. (b_k(1) = α_{k,M} and
 //!   b_k′(1) = M(α_{k,M} − α_{k,M−1}) do not depend on α_{k,0}, α_{k,1}, so the planned
 //!   pre-impact state of every step is the nominal one.)
 //! - Planning masses: each component of β̂ is floored at `mass_floor` (default 0.05 kg) before
@@ -40,7 +40,7 @@ use serde::{Deserialize, Serialize};
 use super::bezier::{Bezier, PhaseRange};
 use super::planner::{NominalPlan, PlanOptions, StepCheck, check_step, check_violations};
 use super::task_space::NominalGaitSpec;
-use super::{GaitError, PlanViolation, ResetMap, check_finite};
+use super::{GaitError, PlanViolation, PlannerImpactMap, check_finite};
 use crate::{Biped, BipedParams, NDOF, NPARAMS, Side};
 
 /// Settings of the reference gait (flattened into a setup's `gait` section).
@@ -163,8 +163,8 @@ impl Gait {
     ///
     /// # Errors
     /// Invalid spec or options, IK failure, plan-check failure of the nominal step or (with
-    /// `strict_checks`) of step 1, a failing reset map, non-finite β̂.
-    pub fn new<R: ResetMap>(
+    /// `strict_checks`) of step 1, a failing planner impact map, non-finite β̂.
+    pub fn new<R: PlannerImpactMap>(
         params: BipedParams,
         spec: NominalGaitSpec,
         options: GaitOptions,
@@ -213,9 +213,9 @@ impl Gait {
     ///
     /// # Errors
     /// [`GaitError::SideMismatch`], [`GaitError::ImpactBeforeStepStart`], non-finite inputs, a
-    /// failing reset map, and (with `strict_checks`) [`GaitError::PlanCheck`]; on error the gait
+    /// failing planner impact map, and (with `strict_checks`) [`GaitError::PlanCheck`]; on error the gait
     /// is unchanged.
-    pub fn on_impact<R: ResetMap>(
+    pub fn on_impact<R: PlannerImpactMap>(
         &mut self,
         t: f64,
         side: Side,
@@ -239,7 +239,7 @@ impl Gait {
         Ok(&self.last_report)
     }
 
-    fn replan<R: ResetMap>(
+    fn replan<R: PlannerImpactMap>(
         &mut self,
         t: f64,
         beta_hat: [f64; NPARAMS],
@@ -256,16 +256,17 @@ impl Gait {
         let c = self.current.coefficients();
         let q_minus = c[m];
         let qd_minus: [f64; NDOF] = std::array::from_fn(|i| mf * (c[m][i] - c[m - 1][i]) / period);
-        let alpha0 = reset
-            .positions(self.side, &q_minus)
-            .map_err(|e| GaitError::ResetMap {
-                stage: "positions",
-                source: Box::new(e),
-            })?;
+        let alpha0 =
+            reset
+                .positions(self.side, &q_minus)
+                .map_err(|e| GaitError::PlannerImpactMap {
+                    stage: "positions",
+                    source: Box::new(e),
+                })?;
         check_finite("reset positions", &alpha0)?;
         let qd_plus = reset
             .velocities(self.side, planning_masses, &q_minus, &qd_minus)
-            .map_err(|e| GaitError::ResetMap {
+            .map_err(|e| GaitError::PlannerImpactMap {
                 stage: "velocities",
                 source: Box::new(e),
             })?;

@@ -20,9 +20,9 @@
 use arc_core::control::{Controller, ReferenceSample};
 
 use super::config::SimulationConfig;
+use super::estimated_impact_map::EstimatedImpactMap;
 use super::outcome::{FailureKind, Outcome, SimulationFailure, SimulationResult, StepRecord};
 use super::recording::{Recording, Sample};
-use super::reset::ImpactReset;
 use super::run::{SimulationSetupError, validate};
 use crate::gait::Gait;
 use crate::{NDOF, NPARAMS, Side, mode_of};
@@ -203,7 +203,7 @@ pub fn run_hybrid<P: HybridPlant + ?Sized>(
     plant: &mut P,
     controller: &mut dyn Controller,
     gait: &mut Gait,
-    reset: &mut ImpactReset,
+    reset: &mut EstimatedImpactMap,
     config: &SimulationConfig,
     observer: &mut dyn LoopObserver,
 ) -> Result<SimulationResult, SimulationSetupError> {
@@ -280,7 +280,7 @@ fn walk<P: HybridPlant + ?Sized>(
     plant: &mut P,
     controller: &mut dyn Controller,
     gait: &mut Gait,
-    reset: &mut ImpactReset,
+    reset: &mut EstimatedImpactMap,
     config: &SimulationConfig,
     observer: &mut dyn LoopObserver,
     recording: &mut Recording,

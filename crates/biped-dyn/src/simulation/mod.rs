@@ -7,7 +7,7 @@
 //! - [`config`]: what to simulate (steps, integrator and tolerance, control timing, failure
 //!   limits, initial error).
 //! - [`closed_loop`]: the ODE ẋ = f(t, x) of one continuous phase, x = [q; q̇; x_ctrl].
-//! - [`reset`]: the reset map the gait planner uses (the real impact map with estimated masses).
+//! - [`estimated_impact_map`]: the planner impact map (the real impact map with estimated masses).
 //! - [`many`]: many runs in parallel, reduced to their metrics (sweeps).
 //! - [`metrics`]: the scalar metrics of a run (tracking, torque, chattering, estimates).
 //! - [`outcome`]: how a run ended ([`Outcome`]) and the per-step records.
@@ -23,6 +23,7 @@
 
 pub mod closed_loop;
 pub mod config;
+pub mod estimated_impact_map;
 pub mod hybrid_loop;
 pub mod key_error;
 pub mod many;
@@ -30,7 +31,6 @@ pub mod metrics;
 pub mod outcome;
 pub mod paper;
 pub mod recording;
-pub mod reset;
 pub mod rigid_plant;
 pub mod run;
 pub mod setup;
@@ -40,6 +40,7 @@ pub use closed_loop::{ClosedLoop, ClosedLoopError, Plant, measure};
 pub use config::{
     ControlTiming, FailureLimits, InitialCondition, IntegratorChoice, SimulationConfig,
 };
+pub use estimated_impact_map::EstimatedImpactMap;
 pub use hybrid_loop::{HybridPlant, Impact, LoopObserver, Phase, Touchdown, run_hybrid};
 pub use key_error::{KeyError, KeyProblem};
 pub use many::{RunSummary, plan_all, run_many, run_summary, validate_all};
@@ -48,7 +49,6 @@ pub use outcome::{
     FailureKind, Outcome, SimulationFailure, SimulationResult, StepExtremes, StepRecord,
 };
 pub use recording::{Recording, Sample};
-pub use reset::ImpactReset;
 pub use rigid_plant::RigidPlant;
 pub use run::{SimulationSetupError, simulate};
 pub use setup::{

@@ -6,10 +6,10 @@ use thiserror::Error;
 
 use super::closed_loop::Plant;
 use super::config::SimulationConfig;
+use super::estimated_impact_map::EstimatedImpactMap;
 use super::hybrid_loop::run_hybrid;
 use super::key_error::KeyError;
 use super::outcome::SimulationResult;
-use super::reset::ImpactReset;
 use super::rigid_plant::RigidPlant;
 use crate::gait::Gait;
 
@@ -51,7 +51,7 @@ pub fn simulate(
     plant: &mut Plant,
     controller: &mut dyn Controller,
     gait: &mut Gait,
-    reset: &mut ImpactReset,
+    reset: &mut EstimatedImpactMap,
     config: &SimulationConfig,
 ) -> Result<SimulationResult, SimulationSetupError> {
     run_hybrid(

@@ -23,9 +23,9 @@ use thiserror::Error;
 
 use super::closed_loop::Plant;
 use super::config::SimulationConfig;
+use super::estimated_impact_map::EstimatedImpactMap;
 use super::key_error::{KeyError, KeyProblem, check_range};
 use super::outcome::SimulationResult;
-use super::reset::ImpactReset;
 use super::run::{SimulationSetupError, simulate};
 use crate::gait::{Gait, GaitError, GaitOptions, NominalGaitSpec};
 use crate::{BipedParams, NDOF, NPARAMS, Side, StanceModel};
@@ -218,7 +218,7 @@ impl Setup {
     /// # Errors
     /// Invalid gait spec or a planning failure.
     pub fn build_gait(&self) -> Result<Gait, SetupError> {
-        let mut reset = ImpactReset::new(self.robot);
+        let mut reset = EstimatedImpactMap::new(self.robot);
         Ok(Gait::new(
             self.robot,
             self.gait.spec,
@@ -472,7 +472,7 @@ impl Setup {
         let mut plant = self.build_plant()?;
         let mut controller = self.build_controller()?;
         let mut gait = self.build_gait()?;
-        let mut reset = ImpactReset::new(self.robot);
+        let mut reset = EstimatedImpactMap::new(self.robot);
         Ok(simulate(
             &mut plant,
             controller.as_mut(),

@@ -7,7 +7,7 @@ use biped_dyn::gait::{Gait, GaitOptions, NominalGaitSpec, PhaseRange};
 use biped_dyn::integrator::{
     Dopri5Options, IntegrateOptions, Method, Observer, Outcome, integrate_until_observed,
 };
-use biped_dyn::simulation::{ClosedLoop, ImpactReset, Plant};
+use biped_dyn::simulation::{ClosedLoop, EstimatedImpactMap, Plant};
 use biped_dyn::{Biped, BipedParams, NDOF, Side};
 
 /// A test-only controller that applies the same torque u (N·m) at every instant and has no
@@ -74,7 +74,7 @@ pub fn wide_gait(params: BipedParams) -> Gait {
         },
         ..GaitOptions::default()
     };
-    let mut reset = ImpactReset::new(params);
+    let mut reset = EstimatedImpactMap::new(params);
     Gait::new(
         params,
         NominalGaitSpec::default(),

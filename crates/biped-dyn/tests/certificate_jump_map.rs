@@ -2,7 +2,7 @@
 //! mass-matrix bounds of a hand-made result.
 
 use biped_dyn::NDOF;
-use biped_dyn::certificate::reset_map::controller_maps;
+use biped_dyn::certificate::jump_map::controller_maps;
 use nalgebra::{DMatrix, DVector};
 
 #[test]

@@ -1,4 +1,4 @@
-//! The closed-loop reset map Δ_z around the simulated impacts (MODEL.md §2.1, §3.2, §6.1) and
+//! The closed-loop jump map Δ_z around the simulated impacts (MODEL.md §2.1, §3.2, §6.1) and
 //! its finite-difference constants L_T, L_x, L_β, k_T.
 //!
 //! For the impact ending step k (stance `side`, reference b_k, planned impact τ_{k+1}) and the
@@ -25,7 +25,7 @@ use arc_core::stability::{Spread, StabilityError, estimate_lipschitz};
 use nalgebra::{DMatrix, DVector};
 
 use crate::gait::Bezier;
-use crate::simulation::{ImpactReset, Setup, SimulationResult};
+use crate::simulation::{EstimatedImpactMap, Setup, SimulationResult};
 use crate::{Biped, BipedParams, NDOF, NPARAMS, Side, impact_map};
 
 use super::CertificateError;
@@ -180,7 +180,7 @@ pub fn replay_impacts(
     result: &SimulationResult,
 ) -> Result<Vec<ImpactContext>, CertificateError> {
     let mut gait = setup.build_gait()?;
-    let mut reset = ImpactReset::new(setup.robot);
+    let mut reset = EstimatedImpactMap::new(setup.robot);
     let len = result.controller_state_len;
     if len < NDOF {
         return Err(CertificateError::Data(format!(

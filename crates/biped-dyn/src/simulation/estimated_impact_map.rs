@@ -1,27 +1,27 @@
-//! The reset map Δ as the gait planner uses it: the real rigid impact map and relabeling
+//! The planner impact map Δ as the gait planner uses it: the real rigid impact map and relabeling
 //! (MODEL.md §2.2) of a robot with the *estimated* masses, so the replanned reference respects
-//! the estimated reset map (Δ_z(τ_{k+1}, 0, β̂_π) = 0, MODEL.md §3.2).
+//! the estimated planner impact map (Δ_z(τ_{k+1}, 0, β̂_π) = 0, MODEL.md §3.2).
 
 use arc_core::DynamicsError;
 
-use crate::gait::ResetMap;
+use crate::gait::PlannerImpactMap;
 use crate::{BipedParams, NDOF, NPARAMS, Side, impact_map, relabel_positions};
 
 /// Δ with the geometry of `params` and the masses the planner supplies.
 #[derive(Clone, Copy, Debug)]
-pub struct ImpactReset {
+pub struct EstimatedImpactMap {
     params: BipedParams,
 }
 
-impl ImpactReset {
-    /// The reset map of robots with the geometry of `params`.
+impl EstimatedImpactMap {
+    /// The planner impact map of robots with the geometry of `params`.
     #[must_use]
     pub fn new(params: BipedParams) -> Self {
         Self { params }
     }
 }
 
-impl ResetMap for ImpactReset {
+impl PlannerImpactMap for EstimatedImpactMap {
     type Error = DynamicsError;
 
     fn positions(
