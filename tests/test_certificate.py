@@ -56,7 +56,7 @@ def test_paper_setup_c5_holds_c6_fails_under_both_bounds(cert: Certificate) -> N
 
 
 def test_numbers_agree_with_theorem1_md(cert: Certificate) -> None:
-    # paper coordinates, Q = I (MODEL.md §6.2)
+    # paper coordinates, Q = I (docs/model.md §6.2)
     assert rel(cert.k1, 0.02524) < 1e-3
     assert rel(cert.k2, 2.625) < 1e-3
     assert rel(cert.k3, 0.3810) < 1e-3

@@ -1,4 +1,4 @@
-"""The paper's closed loop (MODEL.md §4.2, ARC, baseline f̃, 0.2 rad / 0.3 rad/s initial
+"""The paper's closed loop (docs/model.md §4.2, ARC, baseline f̃, 0.2 rad / 0.3 rad/s initial
 errors): ARC walks 3 steps and 50 steps without failure; the used estimate β̂_π stays inside
 [β_min − ε_β, β_max + ε_β] at every sample (the smooth projection's range, (C4)); over the
 paper's three steps the end-of-step tracking error shrinks from step to step; every impact is

@@ -19,7 +19,7 @@ from arcbiped.config import (
 from arcbiped.experiments.walk import walk_setup, world_skeletons
 
 #: Computed torque on the exact model from the reference: the steps last T_s up to the
-#: touchdown location tolerance; 1 % is the acceptance bound of the issue.
+#: touchdown location tolerance; 1 % is the acceptance bound.
 STEP_DURATION_RTOL = 0.01
 #: Exact-model tracking from zero error: the error is integrator round-off (DOPRI5 1e-8).
 CT_TRACKING_TOL = 1e-6

@@ -54,6 +54,7 @@ class NotPositiveDefiniteError(ArcError, ValueError):
 
 class UrdfError(ArcError, ValueError):
     """A URDF cannot be loaded: not XML, invalid, or using what arcbiped does not support."""
+
 class TypeMismatchError(ArcError, TypeError):
     """A value has the wrong Python type (e.g. a string where an array or a number is expected)."""
 
@@ -221,7 +222,7 @@ def mirror(q: ArrayLike) -> _Array:
 
 @final
 class Gait:
-    """The planned reference gait of a setup dict (MODEL.md §3.2)."""
+    """The planned reference gait of a setup dict (docs/model.md §3.2)."""
 
     def __new__(cls, setup: dict[str, Any] | None = None) -> Gait: ...
     def sample(self, t: float) -> tuple[_Array, _Array, _Array]:

@@ -5,7 +5,7 @@ frequency ω_c × K_ξ = k_ξ I.
 The computation is Rust's ``biped_dyn::certificate`` (derivation, sampling choices and what the
 certificate does and does not prove: ``docs/theorem1.md``). Two continuous-phase bounds are
 evaluated side by side: the paper's as printed (``paper``: k_t3 = min(k3, λ_ξ), which drops the
-coupling term 2zᵀP_zB_zξ, MODEL.md §6.3 erratum 8) and the corrected composite bound
+coupling term 2zᵀP_zB_zξ, docs/model.md §6.3 erratum 8) and the corrected composite bound
 (``composite``). Only the composite one is a valid argument, so :attr:`Certificate.holds` is
 (C5) ∧ (C6) under it; :attr:`Certificate.holds_as_printed` is the paper's.
 
@@ -519,7 +519,7 @@ class Certificate:
     #: (C5): A_z Hurwitz.
     c5: bool
     #: Theorem 1 in the paper's coordinates (σ = 1, Q_z = I), paper's bound: k1, k2, k3 of
-    #: MODEL.md §6.2 and everything derived.
+    #: docs/model.md §6.2 and everything derived.
     paper_coordinates: TheoremBounds
     #: k_m, k_M and their sampling.
     mass: MassBounds

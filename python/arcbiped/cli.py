@@ -179,7 +179,7 @@ def _add_experiments(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -
         "results",
         help="run fig3, fig4, compare and the long walks, and write docs/results.md",
         description="Generates the results document from actual runs: how each of the paper's "
-        "five claims (MODEL.md §5) holds or does not, with the numbers.",
+        "five claims (docs/model.md §5) holds or does not, with the numbers.",
     )
     results.add_argument("--out", default="docs/results.md", help="the Markdown file")
     results.add_argument(

@@ -2,7 +2,7 @@
 
 The classes (:class:`RobotSpec`, :class:`GaitSpec`, :class:`ControllerSpec`,
 :class:`GainsSpec`, :class:`UncertaintySpec`, :class:`NoiseSpec`, :class:`SimulationSpec` with
-:class:`Dopri5` / :class:`Rk4`, :class:`Continuous` / :class:`Sampled`,
+:class:`Dopri5` / :class:`Radau5` / :class:`Rk4`, :class:`Continuous` / :class:`Sampled`,
 :class:`FailureLimits`, :class:`InitialCondition`) are generated from the Rust setup types
 (``arcbiped/setup_types.py``, ``python -m arcbiped._codegen``): field names, types, docs and
 the paper's defaults have one definition, in Rust. Reading, defaulting and checking a setup
@@ -51,6 +51,7 @@ from arcbiped.setup_types import (
     InitialCondition,
     Matrix,
     NoiseSpec,
+    Radau5,
     Rk4,
     RobotSpec,
     Sampled,
@@ -77,6 +78,7 @@ __all__ = [
     "InitialCondition",
     "Matrix",
     "NoiseSpec",
+    "Radau5",
     "Rk4",
     "RobotSpec",
     "Sampled",

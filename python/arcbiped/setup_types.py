@@ -44,27 +44,27 @@ _FILLED_0: dict[str, Any] = _native.normalize_setup({'noise': {}}, validate=Fals
 class RobotSpec:
     """Geometry, masses and gravity of the 9-DOF biped (SI units)."""
 
-    #: l1, lower limb (ankle → knee), m. MODEL.md §1.4: 0.25.
+    #: l1, lower limb (ankle → knee), m. docs/model.md §1.4: 0.25.
     lower_limb_length: float = _at(_PAPER, 'robot', 'lower_limb_length')
-    #: l2, upper limb (knee → hip), m. MODEL.md §1.4: 0.25.
+    #: l2, upper limb (knee → hip), m. docs/model.md §1.4: 0.25.
     upper_limb_length: float = _at(_PAPER, 'robot', 'upper_limb_length')
-    #: l3, trunk (pelvis centre → top), m. MODEL.md §1.4: 0.40.
+    #: l3, trunk (pelvis centre → top), m. docs/model.md §1.4: 0.40.
     trunk_length: float = _at(_PAPER, 'robot', 'trunk_length')
-    #: w, distance between the hip joint centres, m. MODEL.md §1.4: 0.15.
+    #: w, distance between the hip joint centres, m. docs/model.md §1.4: 0.15.
     hip_width: float = _at(_PAPER, 'robot', 'hip_width')
     #: β = [m1 lower limb, m2 upper limb, mT trunk], kg (per leg for m1, m2). Paper: [0.4, 0.8, 4.8].
     masses: tuple[float, ...] = _at(_PAPER, 'robot', 'masses')
-    #: Radius of the lower-limb solid cylinder, m. MODEL.md §1.4: 0.02.
+    #: Radius of the lower-limb solid cylinder, m. docs/model.md §1.4: 0.02.
     lower_limb_radius: float = _at(_PAPER, 'robot', 'lower_limb_radius')
-    #: Radius of the upper-limb solid cylinder, m. MODEL.md §1.4: 0.025.
+    #: Radius of the upper-limb solid cylinder, m. docs/model.md §1.4: 0.025.
     upper_limb_radius: float = _at(_PAPER, 'robot', 'upper_limb_radius')
-    #: Trunk box depth (x), m. MODEL.md §1.4: 0.10.
+    #: Trunk box depth (x), m. docs/model.md §1.4: 0.10.
     trunk_depth: float = _at(_PAPER, 'robot', 'trunk_depth')
-    #: Trunk box width (y), m. MODEL.md §1.4: 0.15.
+    #: Trunk box width (y), m. docs/model.md §1.4: 0.15.
     trunk_width: float = _at(_PAPER, 'robot', 'trunk_width')
-    #: Height of the trunk's centre of mass above the pelvis centre, m. MODEL.md §1.4: 0.20.
+    #: Height of the trunk's centre of mass above the pelvis centre, m. docs/model.md §1.4: 0.20.
     trunk_com_height: float = _at(_PAPER, 'robot', 'trunk_com_height')
-    #: Gravitational acceleration, m/s². MODEL.md §1.4: 9.81.
+    #: Gravitational acceleration, m/s². docs/model.md §1.4: 9.81.
     gravity: float = _at(_PAPER, 'robot', 'gravity')
 
 
@@ -90,11 +90,11 @@ class GaitSpec:
     #: h_c, peak swing-tip height at mid-step, m. Default 0.04.
     swing_clearance: float = _at(_PAPER, 'gait', 'swing_clearance')
     #: v_td, desired vertical swing-tip speed at touchdown, m/s, negative. Default −0.15
-    #: (MODEL.md: −0.1 … −0.2).
+    #: (docs/model.md: −0.1 … −0.2).
     touchdown_vertical_speed: float = _at(_PAPER, 'gait', 'touchdown_vertical_speed')
     #: Stance leg of step 1.
     first_side: Side = _at(_PAPER, 'gait', 'first_side')
-    #: Bezier degree M (≥ 4). Default 6 (MODEL.md §3.2).
+    #: Bezier degree M (≥ 4). Default 6 (docs/model.md §3.2).
     bezier_degree: int = _at(_PAPER, 'gait', 'bezier_degree')
     #: Number N of IK samples of the nominal step, s_j = j/(N − 1) (≥ M + 1). Default 41.
     fit_samples: int = _at(_PAPER, 'gait', 'fit_samples')
@@ -155,7 +155,7 @@ class ControllerSpec:
 
     #: Which law.
     case: ControllerCase = _at(_PAPER, 'controller', 'case')
-    #: Compensator, sliding, robust and adaptation gains, bounds and β̂(0) (MODEL.md §4.2).
+    #: Compensator, sliding, robust and adaptation gains, bounds and β̂(0) (docs/model.md §4.2).
     gains: GainsSpec = field(default_factory=GainsSpec)
     #: K_p of Case 1 and of computed torque (scalar · I, 1/s²; poles −10, −10 for 100, 20).
     kp: float = _at(_PAPER, 'controller', 'kp')
@@ -167,7 +167,7 @@ class ControllerSpec:
 
 @dataclass(frozen=True)
 class UncertaintySpec:
-    """The plant's unmodeled term f̃ (MODEL.md §4.3), a sum of the enabled parts (the setup's
+    """The plant's unmodeled term f̃ (docs/model.md §4.3), a sum of the enabled parts (the setup's
     `uncertainty` section)."""
 
     #: The baseline f̃_i = 5 sin(2πt + i) + 4 tanh(q̇_i/0.1) (‖f̃‖ ≤ 27 < h_f).
@@ -218,6 +218,19 @@ class Rk4:
 
 
 @dataclass(frozen=True)
+class Radau5:
+    """Adaptive Radau IIA(5), implicit and L-stable (for the stiff closed loop), tolerances
+    as for DOPRI5."""
+
+    TAG: ClassVar[tuple[str, str]] = ('method', 'radau5')
+
+    #: Relative tolerance.
+    rtol: float
+    #: Absolute tolerance.
+    atol: float
+
+
+@dataclass(frozen=True)
 class Continuous:
     """Inside the ODE at every evaluation, as in the paper."""
 
@@ -238,7 +251,7 @@ class Sampled:
 
 @dataclass(frozen=True)
 class FailureLimits:
-    """The limits beyond which a run is a failure (MODEL.md §3.2 and issue text)."""
+    """The limits beyond which a run is a failure (docs/model.md §3.2, §4.5)."""
 
     #: The robot has fallen when the stance hip drops below this height (m). Default 0.30;
     #: a negative height disables the fall guard.
@@ -255,7 +268,7 @@ class InitialCondition:
     """The start of a run: phase s0 of step 1 and the error added to the reference there."""
 
     #: s0: the run starts at t0 = s0·T_s (the swing foot is on the ground at s = 0, so an
-    #: offset there may put it below ground; MODEL.md §3.2). Default 0.15.
+    #: offset there may put it below ground; docs/model.md §3.2). Default 0.15.
     start_phase: float = _at(_PAPER, 'simulation', 'initial', 'start_phase')
     #: q(t0) − q_d(t0) (rad, 9). Default 0.2 on every joint (paper §V, sign \[D\]).
     position_error: tuple[float, ...] = _at(_PAPER, 'simulation', 'initial', 'position_error')
@@ -270,7 +283,7 @@ class SimulationSpec:
     #: Steps to complete (impacts to reach).
     steps: int = _at(_PAPER, 'simulation', 'steps')
     #: Integrator of the continuous phases.
-    integrator: Dopri5 | Rk4 = field(default_factory=lambda: from_tree(Dopri5 | Rk4, _at(_PAPER, 'simulation', 'integrator')))
+    integrator: Dopri5 | Rk4 | Radau5 = field(default_factory=lambda: from_tree(Dopri5 | Rk4 | Radau5, _at(_PAPER, 'simulation', 'integrator')))
     #: When the controller runs.
     timing: Continuous | Sampled = field(default_factory=lambda: from_tree(Continuous | Sampled, _at(_PAPER, 'simulation', 'timing')))
     #: Period of the recorded samples (s). Default 1e-3.
@@ -310,6 +323,7 @@ __all__ = [
     "InitialCondition",
     "Matrix",
     "NoiseSpec",
+    "Radau5",
     "Rk4",
     "RobotSpec",
     "Sampled",

@@ -115,7 +115,7 @@ class Outcome:
 
 @dataclass(frozen=True)
 class StepRecord:
-    """One completed step, ended by an impact (MODEL.md §2.2)."""
+    """One completed step, ended by an impact (docs/model.md §2.2)."""
 
     #: Step index k (1-based).
     index: int
@@ -424,7 +424,7 @@ def run_summaries(setups: Sequence[SimulationSetup]) -> list[dict[str, Any]]:
 
 
 class Gait:
-    """The planned reference gait of a setup (MODEL.md §3.2), on the global clock.
+    """The planned reference gait of a setup (docs/model.md §3.2), on the global clock.
 
     The reference is planned from the setup's robot geometry and gait with the initial
     estimate β̂(0) (the true masses for ``computed_torque``); :meth:`on_impact` replans the

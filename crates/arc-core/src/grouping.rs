@@ -1,5 +1,5 @@
 //! Parameter grouping π = π₀ + P β: which combination of the 10·nb inertial parameters the
-//! uncertain vector β ∈ ℝᵖ moves (MODEL.md §1.4; docs/conventions.md "Inertial parameters").
+//! uncertain vector β ∈ ℝᵖ moves (docs/model.md §1.4; docs/conventions.md "Inertial parameters").
 //!
 //! Each term says "body i's inertia gains β_c · D" for a direction D (an [`Inertia`]); π₀ holds
 //! the known part. The regressor is then Y = Y_π P (n × p) and f0 = Y_π π₀ (n).

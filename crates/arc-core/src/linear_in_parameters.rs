@@ -1,7 +1,7 @@
 //! The controller's view of a robot: dynamics linear in a parameter vector β.
 //!
 //! M(q; β) q̈_r + C(q, q̇; β) q̇_r + G(q; β) = f0(q, q̇, q̇_r, q̈_r) + Y(q, q̇, q̇_r, q̈_r) β
-//! (Slotine & Li 1987; paper eq. (3), with MODEL.md §6.3 erratum 3: the arguments are q̇_r,
+//! (Slotine & Li 1987; paper eq. (3), with docs/model.md §6.3 erratum 3: the arguments are q̇_r,
 //! q̈_r, never q̈). C is the Christoffel-consistent Coriolis matrix (Ṁ − 2C skew-symmetric).
 
 use nalgebra::{DMatrix, DVector};

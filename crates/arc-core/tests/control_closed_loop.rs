@@ -2,7 +2,7 @@
 //! dynamics: a planar 2-link arm with point masses β = [m1, m2] at the link ends (n = 2,
 //! p = 2), constant reference, no disturbance (f̃ = 0), fixed-step RK4.
 //!
-//! With B_u = I the closed loop is M ξ̇ + (C + K_ξ) ξ = u_r + Y β̃_π (MODEL.md §4.1), and for
+//! With B_u = I the closed loop is M ξ̇ + (C + K_ξ) ξ = u_r + Y β̃_π (docs/model.md §4.1), and for
 //! V = ½ξᵀMξ + ½β̃ᵀΓ⁻¹β̃ (β̃ = β̂ − β, raw estimate), Ṁ − 2C skew and β̂̇ = −ΓYᵀξ:
 //! - AC (no projection, u_r = 0): V̇ = −ξᵀK_ξξ exactly;
 //! - ARC while β̂ stays in [β_min, β_max] (π = identity): V̇ = −ξᵀK_ξξ + ξᵀu_r ≤ 0, and in the
@@ -253,7 +253,7 @@ fn simulate<C: Controller>(
     run
 }
 
-/// Initial plant state: every joint 0.2 rad and 0.3 rad/s off the reference (MODEL.md §3.2),
+/// Initial plant state: every joint 0.2 rad and 0.3 rad/s off the reference (docs/model.md §3.2),
 /// x_c = 0 (no step-start reset, so ξ(0) = ė + 20 e = 4.3 per joint: far outside the
 /// boundary layer), β̂ = β̂(0), D = 0.
 fn x0() -> Vec<f64> {
@@ -273,7 +273,7 @@ fn x0() -> Vec<f64> {
 /// The paper's adaptation gain Γ = 40 I.
 const GAMMA: f64 = 40.0;
 
-/// Paper scalar gains (MODEL.md §4.2) for n = 2 with the test box, Γ = γ I.
+/// Paper scalar gains (docs/model.md §4.2) for n = 2 with the test box, Γ = γ I.
 fn gains(gamma: f64) -> ArcGains {
     let mut g = ArcGains::paper_uniform(2, &BETA_MIN, &BETA_MAX, &BETA0);
     g.gamma = DMatrix::identity(2, 2) * gamma;

@@ -1,4 +1,4 @@
-//! Theorem 1's formulas (MODEL.md §6.1) on hand-checkable numbers, and the Q/scaling search.
+//! Theorem 1's formulas (docs/model.md §6.1) on hand-checkable numbers, and the Q/scaling search.
 
 use arc_core::stability::search::log_space;
 use arc_core::stability::{

@@ -1,4 +1,4 @@
-//! The Lyapunov solver: residual on random Hurwitz matrices, MODEL.md §6.2's numbers, and the
+//! The Lyapunov solver: residual on random Hurwitz matrices, docs/model.md §6.2's numbers, and the
 //! rejection of non-Hurwitz A.
 
 use arc_core::stability::{
@@ -8,7 +8,7 @@ use nalgebra::DMatrix;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-/// The paper's A_z (MODEL.md §4.2) for n joints: [[0, 100 I], [−I, −20 I]].
+/// The paper's A_z (docs/model.md §4.2) for n joints: [[0, 100 I], [−I, −20 I]].
 fn paper_a_z(n: usize) -> DMatrix<f64> {
     let mut a = DMatrix::zeros(2 * n, 2 * n);
     for i in 0..n {

@@ -478,7 +478,7 @@ impl PyBiped {
     }
 
     /// The rigid plastic touchdown impact at the swing foot followed by leg relabeling
-    /// (MODEL.md §2.2), with this biped's masses, for the pre-impact state (q, q̇) of this
+    /// (docs/model.md §2.2), with this biped's masses, for the pre-impact state (q, q̇) of this
     /// stance side. The returned state belongs to the **other** stance side, with the world
     /// origin moved to the landing point (the new stance ankle, at rest).
     ///
@@ -509,7 +509,7 @@ impl PyBiped {
         ))
     }
 
-    /// Everything the impact map computes (MODEL.md §2.2 step 6), as a dict: ``q_plus``,
+    /// Everything the impact map computes (docs/model.md §2.2 step 6), as a dict: ``q_plus``,
     /// ``qd_plus`` (9, new stance side), ``stance_plus``, ``impulse`` (3, N·s, world),
     /// ``qd_extended_plus`` (12: old stance ankle velocity then q̇ before relabeling, old
     /// labels), ``landing_point`` (3, m, pre-impact world frame), ``kinetic_energy_before``,

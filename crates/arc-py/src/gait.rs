@@ -16,7 +16,7 @@ fn gait_err(py: Python<'_>, err: &GaitError) -> PyErr {
     new_err(py, gait_kind(err), err.to_string())
 }
 
-/// The planned reference gait q_d(t) of a setup (MODEL.md §3.2): one Bezier polynomial per
+/// The planned reference gait q_d(t) of a setup (docs/model.md §3.2): one Bezier polynomial per
 /// step on the global clock, replanned at every impact from a mass estimate.
 ///
 /// :param setup: a setup dict (None: the paper's); its robot, gait and the initial estimate

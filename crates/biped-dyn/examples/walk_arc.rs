@@ -1,4 +1,4 @@
-//! Walks the biped with the paper's ARC law and setup (MODEL.md §4.2, baseline f̃) and prints
+//! Walks the biped with the paper's ARC law and setup (docs/model.md §4.2, baseline f̃) and prints
 //! the step table: `cargo run --release -p biped-dyn --example walk_arc [STEPS] [RTOL] [CONTROL_PERIOD]`
 //! (a control period in seconds selects sampled-data control with a zero-order hold).
 

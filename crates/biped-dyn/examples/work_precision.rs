@@ -2,7 +2,7 @@
 //!
 //! 1. Van der Pol, μ = 10, x(0) = (2, 0), t ∈ [0, 12]: slow branch plus one fast jump.
 //! 2. A boundary-layer sliding-mode oscillator that mimics the ARC closed loop's stiffness
-//!    (MODEL.md §4.3): ẍ = −k x − c ẋ + f̃(t, ẋ) − K tanh(s/φ), s = ẋ + λ x, with
+//!    (docs/model.md §4.3): ẍ = −k x − c ẋ + f̃(t, ẋ) − K tanh(s/φ), s = ẋ + λ x, with
 //!    K/φ = 1e5 s⁻¹ (the robust term's slope inside the boundary layer) and the baseline
 //!    disturbance f̃ = 5 sin(2πt) + 4 tanh(ẋ/0.1); t ∈ [0, 2].
 //!

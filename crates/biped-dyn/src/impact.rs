@@ -1,4 +1,4 @@
-//! The impact map Δ (MODEL.md §2.2 steps 1–3 and 6, then the relabeling of steps 4–5 in
+//! The impact map Δ (docs/model.md §2.2 steps 1–3 and 6, then the relabeling of steps 4–5 in
 //! [`crate::relabel`]).
 //!
 //! # Assumptions (docs/conventions.md "Impact assumptions")
@@ -46,7 +46,7 @@ use crate::{BipedParams, NDOF, Side};
 /// Body index of the swing shank in the extended model (three translation bodies come first).
 pub const EXTENDED_SWING_SHANK: usize = body::SWING_SHANK + 3;
 
-/// The per-impact validity data of MODEL.md §2.2 step 6 (reported, never enforced).
+/// The per-impact validity data of docs/model.md §2.2 step 6 (reported, never enforced).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ImpactValidity {
     /// F_z, vertical impulse of the ground on the landing foot (N·s); must be > 0.

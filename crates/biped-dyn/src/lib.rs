@@ -1,4 +1,4 @@
-//! biped-dyn: the paper's 9-DOF fully actuated 3-D biped (Design C of MODEL.md §1.3, parameters
+//! biped-dyn: the paper's 9-DOF fully actuated 3-D biped (Design C of docs/model.md §1.3, parameters
 //! of §1.4) and its hybrid walking simulation. Conventions: `docs/conventions.md`.
 //!
 //! - [`Biped`]: dynamics of one stance side (M, C, G, regressor, swing foot), [`batch`] for N
@@ -6,9 +6,9 @@
 //! - [`integrator`]: ODE integrators (RK4, DOPRI5 with dense output), event location and the
 //!   `integrate_until` driver that runs the closed loop's continuous phases.
 //! - [`impact`], [`relabel`]: the rigid plastic touchdown impact on the 12-DOF extended model
-//!   and the stance/swing relabeling (MODEL.md §2.2).
+//!   and the stance/swing relabeling (docs/model.md §2.2).
 //! - [`gait`]: the reference gait (task-space plan, IK, per-step Bezier polynomials with
-//!   reset-consistent first coefficients, MODEL.md §3.2).
+//!   reset-consistent first coefficients, docs/model.md §3.2).
 //! - [`simulation`]: the hybrid closed loop and [`simulation::simulate`].
 //! - [`skeleton`]: world positions of the joint points (stick figures).
 

@@ -1,4 +1,4 @@
-//! The biped as an `arc_core::Model` (Design C, MODEL.md §1.3; docs/conventions.md "The
+//! The biped as an `arc_core::Model` (Design C, docs/model.md §1.3; docs/conventions.md "The
 //! biped"): a serial chain rooted at the stance ankle point, one body per joint, with massless
 //! virtual links for the compound ankle and hip joints.
 //!

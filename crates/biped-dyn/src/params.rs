@@ -1,4 +1,4 @@
-//! The biped's physical parameters (MODEL.md §1.4, design decisions [D] consistent with the
+//! The biped's physical parameters (docs/model.md §1.4, design decisions [D] consistent with the
 //! paper's true masses β = [0.4, 0.8, 4.8] kg). Every inertia is that of a uniform solid at
 //! fixed geometry, so it scales with its body's mass and the dynamics are linear in β with
 //! f0 ≡ 0.
@@ -11,27 +11,27 @@ use serde::{Deserialize, Serialize};
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct BipedParams {
-    /// l1, lower limb (ankle → knee), m. MODEL.md §1.4: 0.25.
+    /// l1, lower limb (ankle → knee), m. docs/model.md §1.4: 0.25.
     pub lower_limb_length: f64,
-    /// l2, upper limb (knee → hip), m. MODEL.md §1.4: 0.25.
+    /// l2, upper limb (knee → hip), m. docs/model.md §1.4: 0.25.
     pub upper_limb_length: f64,
-    /// l3, trunk (pelvis centre → top), m. MODEL.md §1.4: 0.40.
+    /// l3, trunk (pelvis centre → top), m. docs/model.md §1.4: 0.40.
     pub trunk_length: f64,
-    /// w, distance between the hip joint centres, m. MODEL.md §1.4: 0.15.
+    /// w, distance between the hip joint centres, m. docs/model.md §1.4: 0.15.
     pub hip_width: f64,
     /// β = [m1 lower limb, m2 upper limb, mT trunk], kg (per leg for m1, m2). Paper: [0.4, 0.8, 4.8].
     pub masses: [f64; 3],
-    /// Radius of the lower-limb solid cylinder, m. MODEL.md §1.4: 0.02.
+    /// Radius of the lower-limb solid cylinder, m. docs/model.md §1.4: 0.02.
     pub lower_limb_radius: f64,
-    /// Radius of the upper-limb solid cylinder, m. MODEL.md §1.4: 0.025.
+    /// Radius of the upper-limb solid cylinder, m. docs/model.md §1.4: 0.025.
     pub upper_limb_radius: f64,
-    /// Trunk box depth (x), m. MODEL.md §1.4: 0.10.
+    /// Trunk box depth (x), m. docs/model.md §1.4: 0.10.
     pub trunk_depth: f64,
-    /// Trunk box width (y), m. MODEL.md §1.4: 0.15.
+    /// Trunk box width (y), m. docs/model.md §1.4: 0.15.
     pub trunk_width: f64,
-    /// Height of the trunk's centre of mass above the pelvis centre, m. MODEL.md §1.4: 0.20.
+    /// Height of the trunk's centre of mass above the pelvis centre, m. docs/model.md §1.4: 0.20.
     pub trunk_com_height: f64,
-    /// Gravitational acceleration, m/s². MODEL.md §1.4: 9.81.
+    /// Gravitational acceleration, m/s². docs/model.md §1.4: 9.81.
     pub gravity: f64,
 }
 
@@ -45,7 +45,7 @@ impl Default for BipedParams {
 }
 
 impl BipedParams {
-    /// MODEL.md §1.4 with the paper's true masses.
+    /// docs/model.md §1.4 with the paper's true masses.
     #[must_use]
     pub fn paper() -> Self {
         Self {

@@ -1,4 +1,4 @@
-//! Leg relabeling at impact (MODEL.md §2.2 steps 4–5; docs/conventions.md "Relabeling at
+//! Leg relabeling at impact (docs/model.md §2.2 steps 4–5; docs/conventions.md "Relabeling at
 //! impact"): the old swing leg becomes the new stance leg, the stance side toggles, and the world
 //! frame is re-centred on the new stance ankle (the landing point; translation only).
 //!

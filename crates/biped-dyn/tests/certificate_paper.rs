@@ -52,7 +52,7 @@ fn paper_gains_are_not_certified_and_the_trace_is_checked() {
     );
     assert!(cert.paper.final_post_impact_mismatch.unwrap() < 1e-9);
 
-    // MODEL.md §6.2 in the paper's coordinates
+    // docs/model.md §6.2 in the paper's coordinates
     assert!((cert.paper_coordinates.k3 - 0.381).abs() < 1e-3);
     assert!(cert.c5);
     // the certificate says plainly that it does not hold for the paper's gains

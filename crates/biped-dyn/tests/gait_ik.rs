@@ -9,7 +9,7 @@ use biped_dyn::gait::{
 use biped_dyn::{BipedParams, NDOF, Side, mirror};
 use nalgebra::{Matrix3, Vector3};
 
-/// Round-trip tolerance of the brief (IK converges to 1e-12; FK re-evaluation adds round-off).
+/// Round-trip tolerance (IK converges to 1e-12; FK re-evaluation adds round-off).
 const ROUND_TRIP_TOL: f64 = 1e-10;
 
 fn setup() -> (InverseKinematics, NominalTaskGait) {

@@ -1,5 +1,5 @@
 //! The per-step joint reference (gait::reference) with test-only planner impact maps that are exactly
-//! mirror-consistent: `Relabel` is the pure leg relabeling of MODEL.md §2.2 (steps 4–5: knee and
+//! mirror-consistent: `Relabel` is the pure leg relabeling of docs/model.md §2.2 (steps 4–5: knee and
 //! hip permutation, new ankle angles = ZXY Euler angles of the old swing shank, new ankle rates
 //! from its angular velocity) with zero impact loss; `MassScaled` multiplies the relabeled rates
 //! by c(β) = mT/(mT + (m1 + m2)/2) (mass-ratio dependent, like a real impact map) to show the
@@ -20,9 +20,9 @@ use biped_dyn::model::body;
 use biped_dyn::{Biped, BipedParams, NDOF, NPARAMS, PAPER_MASSES, Side, mirror};
 use nalgebra::{Matrix3, Vector3};
 
-/// Reset consistency tolerance of the brief.
+/// Reset-consistency tolerance of the reference (docs/conventions.md, tolerance policy).
 const RESET_TOL: f64 = 1e-9;
-/// β̂(0) of MODEL.md §4.2.
+/// β̂(0) of docs/model.md §4.2.
 const BETA_HAT0: [f64; NPARAMS] = [2.7, 2.1, 10.8];
 
 #[derive(Clone, Copy, PartialEq)]

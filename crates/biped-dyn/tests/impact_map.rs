@@ -1,4 +1,4 @@
-//! The rigid plastic impact at the swing shank tip (MODEL.md §2.2 steps 1–3, 6): on seeded
+//! The rigid plastic impact at the swing shank tip (docs/model.md §2.2 steps 1–3, 6): on seeded
 //! pre-impact states near walking poses the landing point stops, the kinetic energy drops by
 //! exactly −½ F·v_sw⁻, M_e Δq̇_e = Jᵀ F, the linear momentum jumps by F and the angular momentum
 //! about the landing point is conserved; the map is mirror symmetric and depends on mass ratios
@@ -25,7 +25,7 @@ use rand_chacha::ChaCha8Rng;
 /// Round-off bound for identities of a few hundred flops on M_e (cond ≲ 1e4), relative to the
 /// size of the compared terms (docs/conventions.md "Tolerance policy").
 const IDENTITY_TOL: f64 = 1e-10;
-/// The landing point's post-impact speed (m/s) must vanish to this (brief: ≤ 1e-12 m/s).
+/// The landing point's post-impact speed (m/s) must vanish to this (≤ 1e-12 m/s, docs/conventions.md).
 const STICK_TOL: f64 = 1e-12;
 
 /// Total spatial momentum (about the world origin, world coordinates) of the extended model.
@@ -398,7 +398,7 @@ fn friction_ratio_matches_hand_computations() {
 
 #[test]
 fn nominal_impacts_lift_the_old_stance_foot() {
-    // MODEL.md §3.2 claims the nominal impacts are gentle and the old stance foot lifts off at
+    // docs/model.md §3.2 claims the nominal impacts are gentle and the old stance foot lifts off at
     // millimetres per second. Measure it on the nominal pose and on perturbed walking states.
     let params = BipedParams::paper();
     for vz in [-0.1, -0.15, -0.2] {

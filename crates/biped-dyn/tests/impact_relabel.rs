@@ -1,4 +1,4 @@
-//! Leg relabeling at impact (MODEL.md §2.2 steps 4–5) is physically exact: after re-centring on
+//! Leg relabeling at impact (docs/model.md §2.2 steps 4–5) is physically exact: after re-centring on
 //! the landing point every body has the same world pose before and after relabeling, and the
 //! relabeled rates reproduce every body's world velocity of the extended post-impact state;
 //! relabeling twice is the identity; it commutes with the left/right mirror; the ZXY ankle

@@ -1,6 +1,6 @@
 //! Convergence check of the paper's ARC run (`Setup::paper(ControllerCase::Arc)`, 3 steps,
 //! baseline f̃, 0.2 rad / 0.3 rad/s initial errors). The closed loop is stiff (local rates
-//! ≈ 1e6 s⁻¹ in the robust term's transition zone, MODEL.md §4.3), so its metrics are
+//! ≈ 1e6 s⁻¹ in the robust term's transition zone, docs/model.md §4.3), so its metrics are
 //! trustworthy only if they do not move when the integrator is refined: DOPRI5 at rtol 1e-8,
 //! 1e-9 and 1e-10 (atol = rtol/100) must agree on the impact times, the final tracking error,
 //! the peak torque and β̂ at the impacts. Measured spreads (release, see

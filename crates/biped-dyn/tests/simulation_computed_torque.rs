@@ -2,7 +2,7 @@
 //! masses, no unmodeled term, no noise): in every continuous phase the error obeys
 //! ë + 20ė + 100e = 0 exactly, and because the reference is re-planned at every impact with
 //! the true masses, a zero-error pre-impact state at the planned instant maps to a zero-error
-//! post-impact state (MODEL.md §3.2). So a run started on the reference stays on it (error at
+//! post-impact state (docs/model.md §3.2). So a run started on the reference stays on it (error at
 //! the integrator's accuracy), touches down at the planned instants τ_k = (k − 1)·0.4 s, every
 //! impact is valid (normal impulse > 0, the old stance foot lifts off, the swing foot lands
 //! moving down), and a run started from the paper's initial error (0.2 rad, 0.3 rad/s on every

@@ -1,5 +1,5 @@
 //! Touchdown location. The step ends where the swing-foot height z_sw(q) crosses zero moving
-//! down (MODEL.md §2.1). The driver locates the crossing by Brent's method on the dense
+//! down (docs/model.md §2.1). The driver locates the crossing by Brent's method on the dense
 //! output to 1e-12 s and recomputes the state there with one main-method step, so at the
 //! recorded pre-impact state z_sw is zero to the interpolation error (≈ 1e-12 m at rtol
 //! 1e-12) and ż_sw < 0. Independently of the event machinery, re-integrating the same phase

@@ -7,7 +7,7 @@ use rand_chacha::ChaCha8Rng;
 use rapier_plant::{CONTACT_NDOFS, ContactOptions, ContactPlant};
 
 /// Round-trip tolerance: quaternion conversion, Euler extraction and the Jacobian product are
-/// a few dozen flops each (errors ~1e-15); 1e-9 is the brief's bound.
+/// a few dozen flops each (errors ~1e-15); 1e-9 is the bound required of the mapping.
 const ROUND_TRIP_TOL: f64 = 1e-9;
 
 fn random_state(rng: &mut ChaCha8Rng) -> ([f64; NDOF], [f64; NDOF]) {

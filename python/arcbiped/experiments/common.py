@@ -24,7 +24,7 @@ if sys.version_info >= (3, 11):
     import tomllib
 else:
     import tomli as tomllib
-from arcbiped.config import Dopri5, Rk4, SimulationSetup, paper_setup, write_atomic
+from arcbiped.config import Dopri5, Radau5, Rk4, SimulationSetup, paper_setup, write_atomic
 from arcbiped.experiments.runner import run_all
 from arcbiped.simulation import Plant, SimulationResult
 
@@ -153,17 +153,18 @@ def _drop_none(d: Mapping[str, Any]) -> dict[str, Any]:
 
 
 def refined(setup: SimulationSetup) -> SimulationSetup:
-    """The same setup with a tenth of the DOPRI5 tolerances, or half the RK4 step."""
+    """The same setup with a tenth of the DOPRI5 or RADAU5 tolerances, or half the RK4 step
+    (as Rust's ``IntegratorChoice::refined``)."""
     integrator = setup.simulation.integrator
 
     def clean(x: float) -> float:  # 1e-10 / 10 is 1.0000000000000001e-11 in binary
         return float(f"{x:.12g}")
 
-    finer: Dopri5 | Rk4 = (
-        Dopri5(rtol=clean(integrator.rtol / 10), atol=clean(integrator.atol / 10))
-        if isinstance(integrator, Dopri5)
-        else Rk4(dt=clean(integrator.dt / 2))
-    )
+    finer: Dopri5 | Radau5 | Rk4
+    if isinstance(integrator, Rk4):
+        finer = Rk4(dt=clean(integrator.dt / 2))
+    else:
+        finer = type(integrator)(rtol=clean(integrator.rtol / 10), atol=clean(integrator.atol / 10))
     return setup.replace(simulation=dataclasses.replace(setup.simulation, integrator=finer))
 
 
@@ -172,7 +173,7 @@ def _finite(x: float) -> float | None:
 
 
 #: The window after each impact in which chattering is measured separately, as a fraction of
-#: the step period (MODEL.md §5 claim 3: chattering "mostly right after each impact").
+#: the step period (docs/model.md §5 claim 3: chattering "mostly right after each impact").
 IMPACT_WINDOW = 0.1
 
 

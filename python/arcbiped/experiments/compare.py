@@ -1,4 +1,4 @@
-"""``arcbiped compare``: the four cases of MODEL.md §4.4 on one setup — Case 1 IO-PD on the
+"""``arcbiped compare``: the four cases of docs/model.md §4.4 on one setup — Case 1 IO-PD on the
 nominal (wrong) model, Case 2 adaptive control (K_ξ = 60 I; also K_ξ = 40 I), Case 3 robust
 control with a frozen estimate, Case 4 ARC — with the same compensator, reference, initial
 state, f̃ and impact handling, and a metrics table per case.
@@ -40,9 +40,9 @@ CASE_TITLES = {
 class CompareConfig(ExperimentConfig):
     """The comparison: base setup, steps, the cases, the extra AC gain."""
 
-    #: The compared cases, each with the paper's gains (MODEL.md §4.4).
+    #: The compared cases, each with the paper's gains (docs/model.md §4.4).
     cases: tuple[str, ...] = ("io_pd", "ac", "rc", "arc")
-    #: Also run AC with this K_ξ (MODEL.md §4.4: "also report K_ξ = 40 I"); 0: skip.
+    #: Also run AC with this K_ξ (docs/model.md §4.4: "also report K_ξ = 40 I"); 0: skip.
     ac_extra_k_xi: float = 40.0
     #: No convergence re-runs by default for the comparison (fig3 checks ARC).
     convergence_check: bool = False

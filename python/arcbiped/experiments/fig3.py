@@ -1,5 +1,5 @@
 """``arcbiped fig3``: the paper's Fig. 3 — ARC on the paper's setup over three steps
-(MODEL.md §4.2, §5): the nine joint-tracking panels, the parameter estimates with their true
+(docs/model.md §4.2, §5): the nine joint-tracking panels, the parameter estimates with their true
 values and bounds, the torques; plus the metrics and a convergence check of the integrator.
 """
 

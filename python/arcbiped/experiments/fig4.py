@@ -1,5 +1,5 @@
 """``arcbiped fig4``: the paper's Fig. 4 — ARC with the extra nonlinearity of the robustness
-test, next to the nominal run. The printed term "10·(−1)^(d/2)" is garbled (MODEL.md §4.3,
+test, next to the nominal run. The printed term "10·(−1)^(d/2)" is garbled (docs/model.md §4.3,
 §6.3 erratum 17); it is read as a square wave d_i(t) = A (−1)^⌊t/P⌋ on every joint, run in
 variants: the main one (A = 10 N·m, P = 0.2 s, half a step; ‖f̃ + d‖ can exceed h_f = 30), one
 scaled to stay inside the bound (A = 1: ‖f̃‖ ≤ 27, ‖d‖ = 3), and the literal P = 2 s.

@@ -8,12 +8,12 @@
 //! (sliding_variable.rs). The error system z = [x_c; e] obeys ż = A_z z + B_z ξ with
 //! A_z = [[A_c, B_c], [−C_c, −D_c]], B_z = [0; I]; condition (C5) asks A_z to be Hurwitz.
 //!
-//! Step-start reset, corrected eq. (13) (MODEL.md §4.1 and §6.3 erratum 1): at t = 0 and at
+//! Step-start reset, corrected eq. (13) (docs/model.md §4.1 and §6.3 erratum 1): at t = 0 and at
 //! every impact choose x_c so that ξ(T_k⁺) = 0, i.e. solve C_c x_c = −ė − D_c e (with C_c = I:
 //! x_c = −ė − D_c e). This requires n_c = n and C_c invertible, which [`Compensator::new`]
 //! enforces.
 //!
-//! The paper's values (MODEL.md §4.2): A_c = 0, B_c = 100 I, C_c = I, D_c = 20 I, so per joint
+//! The paper's values (docs/model.md §4.2): A_c = 0, B_c = 100 I, C_c = I, D_c = 20 I, so per joint
 //! A_z = [[0, 100], [−1, −20]] with the double eigenvalue −10.
 
 use nalgebra::{Complex, DMatrix, DVector, Dyn, LU, SVD, Schur};
@@ -122,7 +122,7 @@ impl Compensator {
         })
     }
 
-    /// The paper's compensator for n joints (MODEL.md §4.2): A_c = 0, B_c = 100 I, C_c = I,
+    /// The paper's compensator for n joints (docs/model.md §4.2): A_c = 0, B_c = 100 I, C_c = I,
     /// D_c = 20 I.
     ///
     /// # Errors

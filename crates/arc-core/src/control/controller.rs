@@ -4,7 +4,7 @@
 //! ẋ_ctrl; the simulator integrates x_ctrl together with the plant (continuous-time control,
 //! as in the paper) or holds u between samples (sampled-data control). At the start of every
 //! step (t = 0 and each impact) the simulator calls [`Controller::reset_at_step_start`], which
-//! is where the ARC law applies the corrected eq. (13) (MODEL.md §4.1: ξ(T_k⁺) = 0).
+//! is where the ARC law applies the corrected eq. (13) (docs/model.md §4.1: ξ(T_k⁺) = 0).
 
 use crate::control::ControlError;
 

@@ -90,7 +90,7 @@ pub struct ArcGains {
 }
 
 impl ArcGains {
-    /// The paper's scalar gains (MODEL.md §4.2) for any n, with a user parameter box and
+    /// The paper's scalar gains (docs/model.md §4.2) for any n, with a user parameter box and
     /// initial estimate (slices of length p): A_c = 0, B_c = 100 I, C_c = I, D_c = 20 I,
     /// K_ξ = 40 I, K_s = 20 I, φ = 30, ε1 = 1, ε2 = 0.5, Γ = 40 I_p, ε_β = 0.01 each, h_f = 30.
     /// Not validated here (call [`Self::validate`] or build a controller).
@@ -117,7 +117,7 @@ impl ArcGains {
         }
     }
 
-    /// Returns the gains with K_ξ = k I (e.g. 60 for the AC baseline, MODEL.md §4.4).
+    /// Returns the gains with K_ξ = k I (e.g. 60 for the AC baseline, docs/model.md §4.4).
     #[must_use]
     pub fn with_k_xi(mut self, k: f64) -> Self {
         let n = self.ndof();

@@ -1,9 +1,9 @@
 //! Joint-space tracking controllers: the adaptive robust law of the paper (Section III) and the
-//! baselines of MODEL.md §4.4, all behind the [`Controller`] interface, generic over any model
+//! baselines of docs/model.md §4.4, all behind the [`Controller`] interface, generic over any model
 //! with n joints and p parameters that implements [`LinearInParameters`] (the only model access
 //! a controller has).
 //!
-//! The input matrix is taken as B_u = I throughout (MODEL.md §1.1 \[D\], §1.4): the control law's
+//! The input matrix is taken as B_u = I throughout (docs/model.md §1.1 \[D\], §1.4): the control law's
 //! output f0 + Y β̂ − K_ξ ξ + u_r is the joint torque u itself.
 //!
 //! | file | content | reference |

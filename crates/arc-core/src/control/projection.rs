@@ -1,5 +1,5 @@
-//! The smooth parameter projection β̂_π = π(β̂) of MODEL.md §4.3 (conditions C3/C4 of the
-//! paper, with MODEL.md §6.3 erratum 14), applied per component with box [a, b] = [β_min,i,
+//! The smooth parameter projection β̂_π = π(β̂) of docs/model.md §4.3 (conditions C3/C4 of the
+//! paper, with docs/model.md §6.3 erratum 14), applied per component with box [a, b] = [β_min,i,
 //! β_max,i] and margin ε = ε_β,i:
 //!
 //! π(x) = x                          for a ≤ x ≤ b,

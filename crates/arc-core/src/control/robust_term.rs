@@ -1,4 +1,4 @@
-//! The smoothed sliding-mode robust term u_r = h̃(ξ) of paper eq. (12) (MODEL.md §4.1), a
+//! The smoothed sliding-mode robust term u_r = h̃(ξ) of paper eq. (12) (docs/model.md §4.1), a
 //! continuous approximation of −h_s ξ/‖ξ‖:
 //!
 //! φ_h = φ/(h_s + ε1),  c1 = (‖ξ‖ − φ_h)/(ε2 φ_h),
@@ -7,9 +7,9 @@
 //! - ‖ξ‖ > (1 + ε2) φ_h (switching):            u_r = −h_s ξ/‖ξ‖
 //!
 //! continuous at both boundaries (c1 = 0 at the inner one, c1 = 1 at the outer one). With K_s
-//! positive definite, ξᵀu_r ≤ 0 everywhere (condition C2 of MODEL.md §6.3 erratum 10).
+//! positive definite, ξᵀu_r ≤ 0 everywhere (condition C2 of docs/model.md §6.3 erratum 10).
 //!
-//! Robust gain (never defined in the paper; MODEL.md §4.3 [D]):
+//! Robust gain (never defined in the paper; docs/model.md §4.3 [D]):
 //! h_s = ‖Y‖_F · β_M + h_f,  β_M = ‖β_max − β_min + ε_β‖ (Euclidean), which bounds
 //! ‖Y β̃_π‖ + ‖f̃‖ whenever ‖f̃‖ ≤ h_f (Frobenius ≥ spectral norm, conservative).
 //! Paper numbers (§4.2): φ = 30, ε1 = 1, ε2 = 0.5, K_s = 20 I, h_f = 30.
@@ -101,7 +101,7 @@ impl RobustTerm {
         })
     }
 
-    /// β_M = ‖β_max − β_min + ε_β‖ (MODEL.md §4.1), the bound on ‖β̂_π − β‖ when β lies in
+    /// β_M = ‖β_max − β_min + ε_β‖ (docs/model.md §4.1), the bound on ‖β̂_π − β‖ when β lies in
     /// [β_min, β_max] and β̂_π in [β_min − ε_β, β_max + ε_β]. All slices of length p.
     ///
     /// # Errors
@@ -302,7 +302,7 @@ mod tests {
         ));
         let b = RobustTerm::beta_m_from_bounds(&[-1.1, -0.4, -1.2], &[3.4, 2.3, 16.8], &[0.01; 3])
             .unwrap();
-        // ‖[4.51, 2.71, 18.01]‖ ≈ 18.76 (MODEL.md §4.2).
+        // ‖[4.51, 2.71, 18.01]‖ ≈ 18.76 (docs/model.md §4.2).
         assert!((b - (4.51f64.powi(2) + 2.71f64.powi(2) + 18.01f64.powi(2)).sqrt()).abs() < 1e-12);
         assert!((b - 18.76).abs() < 0.01);
     }

@@ -1,4 +1,4 @@
-//! Optional torque limits around any controller (MODEL.md §5 asks for peak torques; the paper
+//! Optional torque limits around any controller (docs/model.md §5 asks for peak torques; the paper
 //! itself has no limits): u_i ← clamp(u_i, −u_max,i, u_max,i), per joint.
 //!
 //! The wrapped law does not know about the clipping (its adaptation keeps using ξ), so the

@@ -1,10 +1,10 @@
-//! The constants and conditions of Theorem 1 (paper Section IV, MODEL.md §6.1), in whatever
+//! The constants and conditions of Theorem 1 (paper Section IV, docs/model.md §6.1), in whatever
 //! coordinates P_z, Q_z and the jump constants were computed in (all must agree).
 //!
 //! - k1 = λmin(P_z), k2 = λmax(P_z), k3 = λmin(Q_z)/k2 (eq. (23)); λ_ξ = 2λmin(K_ξ)/k_M.
 //! - Continuous phase V̇_t ≤ −k_t3 V_t + ε with, as printed ([`ContinuousRate::Paper`]):
 //!   k_t1 = min(k1, k_m/2), k_t2 = max(k2, k_M/2), k_t3 = min(k3, λ_ξ), ε = ε_max.
-//!   This rests on eq. (25) V̇_z ≤ −k3 V_z, which drops the coupling 2zᵀP_zB_zξ (MODEL.md §6.3
+//!   This rests on eq. (25) V̇_z ≤ −k3 V_z, which drops the coupling 2zᵀP_zB_zξ (docs/model.md §6.3
 //!   erratum 8). [`ContinuousRate::Composite`] is the corrected bound for V = V_z + μV_ξ:
 //!   V̇ ≤ −xᵀW_μx + με_max with W_μ = [[Q_z, −P_zB_z], [−B_zᵀP_z, μK_ξ]], so
 //!   k_t1 = min(k1, μk_m/2), k_t2 = max(k2, μk_M/2), k_t3 = λmin(W_μ)/k_t2, ε = με_max
@@ -63,7 +63,7 @@ pub struct PlantConstants {
     pub k_big_m: f64,
     /// λmin(K_ξ).
     pub k_xi_min: f64,
-    /// ε_max, the bound on ξᵀ(u_r + Yβ̃_π − f̃) (MODEL.md §6.3 erratum 9: (1 + ε2)φ).
+    /// ε_max, the bound on ξᵀ(u_r + Yβ̃_π − f̃) (docs/model.md §6.3 erratum 9: (1 + ε2)φ).
     pub eps_max: f64,
 }
 

@@ -1,4 +1,4 @@
-//! The closed-loop stability analysis of the paper's Section IV (Theorem 1, MODEL.md §6), as
+//! The closed-loop stability analysis of the paper's Section IV (Theorem 1, docs/model.md §6), as
 //! general numerical tools that do not know the robot:
 //!
 //! | file | content |
@@ -11,7 +11,7 @@
 //!
 //! The biped-specific certificate (mass-matrix bounds, reset-map constants around simulated
 //! impacts, V_t along a run) lives in `biped_dyn::certificate`. The derivation, the proof gap of
-//! MODEL.md §6.3 erratum 8 and how it is handled: `docs/theorem1.md`.
+//! docs/model.md §6.3 erratum 8 and how it is handled: `docs/theorem1.md`.
 
 pub mod bounds;
 mod error;

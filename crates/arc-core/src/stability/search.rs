@@ -2,7 +2,7 @@
 //! maximizes a margin (the (C6) margin in the certificate).
 //!
 //! Coordinates: z′ = S z, S = diag(σ I_{n_c}, I_n), so A_z′ = S A_z S⁻¹ and V_z = z′ᵀ P z′. In the
-//! paper's coordinates (σ = 1) k3 is very small (MODEL.md §6.2). Q_z′ is parameterised as
+//! paper's coordinates (σ = 1) k3 is very small (docs/model.md §6.2). Q_z′ is parameterised as
 //! Q = s·[[r I, c√r I], [c√r I, I]] (|c| < 1 keeps it positive definite; with n_c ≠ n only
 //! c = 0 is used): r weighs x_c′ against e, c couples them, s scales V_z against V_ξ (it moves
 //! k1, k2 relative to k_m/2, k_M/2 and leaves k3 unchanged). For each (σ, r, c) one Lyapunov

@@ -1,4 +1,4 @@
-//! The closed-loop jump map Δ_z around the simulated impacts (MODEL.md §2.1, §3.2, §6.1) and
+//! The closed-loop jump map Δ_z around the simulated impacts (docs/model.md §2.1, §3.2, §6.1) and
 //! its finite-difference constants L_T, L_x, L_β, k_T.
 //!
 //! For the impact ending step k (stance `side`, reference b_k, planned impact τ_{k+1}) and the

@@ -1,4 +1,4 @@
-//! A numerical certificate of the paper's Theorem 1 (Section IV, MODEL.md §6) for a simulated
+//! A numerical certificate of the paper's Theorem 1 (Section IV, docs/model.md §6) for a simulated
 //! setup: every constant of the theorem, (C5) and (C6), the ultimate bound, and the check of
 //! inequality (45) along the run. General math: `arc_core::stability`; derivation, sampling
 //! choices and what this does and does not prove: `docs/theorem1.md`.
@@ -202,7 +202,7 @@ pub struct Certificate {
     pub gains_summary: (f64, f64),
     /// (C5): A_z Hurwitz.
     pub c5: bool,
-    /// k1, k2, k3 in the paper's coordinates with Q_z = I (MODEL.md §6.2).
+    /// k1, k2, k3 in the paper's coordinates with Q_z = I (docs/model.md §6.2).
     pub paper_coordinates: LyapunovConstants,
     /// Theorem 1 in the paper's coordinates, Q_z = I, paper's rate.
     pub paper_coordinates_bounds: TheoremBounds,

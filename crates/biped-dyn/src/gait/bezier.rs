@@ -1,4 +1,4 @@
-//! Bezier polynomials of degree M in the phase s (MODEL.md §3.2):
+//! Bezier polynomials of degree M in the phase s (docs/model.md §3.2):
 //!
 //! b(s) = Σ_{i=0}^{M} α_i B_{i,M}(s),  B_{i,M}(s) = C(M, i) s^i (1 − s)^{M−i},
 //! b′(s) = M Σ_{i=0}^{M−1} (α_{i+1} − α_i) B_{i,M−1}(s),
@@ -15,7 +15,7 @@ use serde::{Deserialize, Serialize};
 
 use super::GaitError;
 
-/// The allowed phase range for extrapolation, default [−0.25, 1.25] (MODEL.md §3.2). Serde
+/// The allowed phase range for extrapolation, default [−0.25, 1.25] (docs/model.md §3.2). Serde
 /// form: the pair [min, max].
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(from = "[f64; 2]", into = "[f64; 2]")]

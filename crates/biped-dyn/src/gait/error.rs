@@ -6,7 +6,7 @@ use thiserror::Error;
 use super::inverse_kinematics::IkError;
 use crate::Side;
 
-/// A violated plan-time check (MODEL.md §3.2), evaluated on the joint reference by forward
+/// A violated plan-time check (docs/model.md §3.2), evaluated on the joint reference by forward
 /// kinematics.
 #[non_exhaustive]
 #[derive(Debug, Clone, Copy, PartialEq, Error)]
@@ -104,7 +104,7 @@ pub enum GaitError {
         #[source]
         source: Box<dyn std::error::Error + Send + Sync>,
     },
-    /// A plan-time check of MODEL.md §3.2 failed for step `step` (0 = the nominal plan).
+    /// A plan-time check of docs/model.md §3.2 failed for step `step` (0 = the nominal plan).
     #[error("step {step}: plan check failed: {violation}")]
     PlanCheck {
         /// Step index.

@@ -1,4 +1,4 @@
-//! The reference gait q_d(t) of MODEL.md §3 (design §3.2): one Bezier polynomial per joint and
+//! The reference gait q_d(t) of docs/model.md §3 (design §3.2): one Bezier polynomial per joint and
 //! step on a global clock, fitted to a nominal task-space gait by inverse kinematics, with the
 //! first two coefficients of every step recomputed at each actual impact from the current mass
 //! estimate β̂ so that the reference respects the *estimated* planner impact map.
@@ -10,7 +10,7 @@
 //! - [`bezier`]: b(s) = Σ_{i=0}^{M} α_i C(M,i) s^i (1−s)^{M−i}, its s- and t-derivatives,
 //!   polynomial extrapolation outside [0, 1] within a configurable phase range.
 //! - [`task_space`]: the nominal task-space step (pelvis position and orientation, swing tip)
-//!   of MODEL.md §3.2 with its units, defaults and validation.
+//!   of docs/model.md §3.2 with its units, defaults and validation.
 //! - [`inverse_kinematics`]: Newton's method from a task pose to q (9) for either stance side.
 //! - [`planner`]: the nominal joint-space step (left stance) fitted by least squares to IK
 //!   samples, the right step by the exact mirror map, and the plan-time checks.
@@ -37,12 +37,12 @@ pub use task_space::{NominalGaitSpec, NominalTaskGait, TaskPose, TaskRate};
 
 use crate::{NDOF, NPARAMS, Side};
 
-/// The planner impact map Δ as the planner sees it (MODEL.md §2.2 steps 3–5): position relabeling Δ_q
+/// The planner impact map Δ as the planner sees it (docs/model.md §2.2 steps 3–5): position relabeling Δ_q
 /// and the velocity map Δ_q̇ (rigid impact followed by relabeling), both for an impact that ends
 /// a step whose stance leg is `side`. The returned state is in the coordinates of the *new*
 /// stance side (`side.other()`).
 ///
-/// The lead implements this with the real `impact_map` / `relabel_positions`; tests use
+/// `simulation::EstimatedImpactMap` implements this with the real `impact_map` / `relabel_positions`; tests use
 /// stand-ins. Implementations must be mirror-consistent for the left and right plans to stay
 /// exact mirror images: Δ(Right, D q, D q̇) = D Δ(Left, q, q̇).
 pub trait PlannerImpactMap {

@@ -1,4 +1,4 @@
-//! The nominal joint-space step and the plan-time checks (MODEL.md §3.2).
+//! The nominal joint-space step and the plan-time checks (docs/model.md §3.2).
 //!
 //! # Fit
 //! The nominal left-stance task step ([`NominalTaskGait`]) is solved by IK at N phases
@@ -36,7 +36,7 @@ use crate::{Biped, BipedParams, NDOF, Side, mirror};
 /// the IK's Newton settings are not part of a setup).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
 pub struct PlanOptions {
-    /// Bezier degree M (≥ 4). Default 6 (MODEL.md §3.2).
+    /// Bezier degree M (≥ 4). Default 6 (docs/model.md §3.2).
     #[serde(rename = "bezier_degree")]
     pub degree: usize,
     /// Number N of IK samples of the nominal step, s_j = j/(N − 1) (≥ M + 1). Default 41.
@@ -385,7 +385,7 @@ fn height_and_touchdown(check: &StepCheck, min_height: f64) -> Option<PlanViolat
     None
 }
 
-/// The plan checks of MODEL.md §3.2 on a step profile: swing height ≥ `min_height` on (0, 1),
+/// The plan checks of docs/model.md §3.2 on a step profile: swing height ≥ `min_height` on (0, 1),
 /// touchdown ż_sw(1) < 0, lift-off ż_sw(0) ≥ 0; the first violation, if any.
 #[must_use]
 pub fn check_violations(check: &StepCheck, min_height: f64) -> Option<PlanViolation> {

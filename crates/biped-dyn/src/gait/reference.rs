@@ -1,4 +1,4 @@
-//! The per-step joint reference on a global clock (MODEL.md §3.2).
+//! The per-step joint reference on a global clock (docs/model.md §3.2).
 //!
 //! - Planned step starts τ_k = (k − 1) T_s (k = 1, 2, …); step k's reference is
 //!   q_d(t) = b_k(s), s = (t − τ_k)/T_s, q̇_d = b_k′(s)/T_s, q̈_d = b_k″(s)/T_s².

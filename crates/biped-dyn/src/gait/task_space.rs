@@ -1,4 +1,4 @@
-//! The nominal task-space step of MODEL.md §3.2, for stance side σ (= +1 left, −1 right) and
+//! The nominal task-space step of docs/model.md §3.2, for stance side σ (= +1 left, −1 right) and
 //! phase s ∈ [0, 1]. All positions are in the world frame with the origin at the stance ankle
 //! (docs/conventions.md), in m; W = step width (default the hip width w), L = step length.
 //!
@@ -29,7 +29,7 @@ use serde::{Deserialize, Serialize};
 use super::GaitError;
 use crate::{BipedParams, Side};
 
-/// The nominal gait's parameters (SI units; defaults MODEL.md §3.2). In a setup they share the
+/// The nominal gait's parameters (SI units; defaults docs/model.md §3.2). In a setup they share the
 /// `gait` section with [`crate::gait::GaitOptions`] (flattened), which denies unknown keys.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
 pub struct NominalGaitSpec {
@@ -48,7 +48,7 @@ pub struct NominalGaitSpec {
     /// h_c, peak swing-tip height at mid-step, m. Default 0.04.
     pub swing_clearance: f64,
     /// v_td, desired vertical swing-tip speed at touchdown, m/s, negative. Default −0.15
-    /// (MODEL.md: −0.1 … −0.2).
+    /// (docs/model.md: −0.1 … −0.2).
     pub touchdown_vertical_speed: f64,
 }
 

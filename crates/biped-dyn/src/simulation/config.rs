@@ -1,5 +1,5 @@
 //! What a simulation run does: number of steps, integrator and tolerance, control timing,
-//! the limits that declare a failure, and the initial tracking error (MODEL.md §3.2, §4.2).
+//! the limits that declare a failure, and the initial tracking error (docs/model.md §3.2, §4.2).
 
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
@@ -111,7 +111,7 @@ pub enum ControlTiming {
     },
 }
 
-/// The limits beyond which a run is a failure (MODEL.md §3.2 and issue text).
+/// The limits beyond which a run is a failure (docs/model.md §3.2, §4.5).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct FailureLimits {
@@ -163,7 +163,7 @@ impl Default for FailureLimits {
 #[serde(deny_unknown_fields)]
 pub struct InitialCondition {
     /// s0: the run starts at t0 = s0·T_s (the swing foot is on the ground at s = 0, so an
-    /// offset there may put it below ground; MODEL.md §3.2). Default 0.15.
+    /// offset there may put it below ground; docs/model.md §3.2). Default 0.15.
     pub start_phase: f64,
     /// q(t0) − q_d(t0) (rad, 9). Default 0.2 on every joint (paper §V, sign \[D\]).
     pub position_error: [f64; NDOF],

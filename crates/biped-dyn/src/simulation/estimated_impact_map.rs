@@ -1,6 +1,6 @@
 //! The planner impact map Δ as the gait planner uses it: the real rigid impact map and relabeling
-//! (MODEL.md §2.2) of a robot with the *estimated* masses, so the replanned reference respects
-//! the estimated planner impact map (Δ_z(τ_{k+1}, 0, β̂_π) = 0, MODEL.md §3.2).
+//! (docs/model.md §2.2) of a robot with the *estimated* masses, so the replanned reference respects
+//! the estimated planner impact map (Δ_z(τ_{k+1}, 0, β̂_π) = 0, docs/model.md §3.2).
 
 use arc_core::DynamicsError;
 

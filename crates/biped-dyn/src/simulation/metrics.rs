@@ -1,4 +1,4 @@
-//! Scalar metrics of a run (MODEL.md §5 "proposed metrics"), computed once in Rust so that
+//! Scalar metrics of a run (docs/model.md §5 "proposed metrics"), computed once in Rust so that
 //! single runs, comparisons and sweeps report the same numbers:
 //!
 //! - per step: RMS of each joint's tracking error e = q − q_d over the step's samples, and

@@ -1,4 +1,4 @@
-//! The hybrid closed-loop walking simulation (MODEL.md §2–§4): continuous single-support
+//! The hybrid closed-loop walking simulation (docs/model.md §2–§4): continuous single-support
 //! phases integrated with the controller inside the ODE (or sampled with a zero-order hold),
 //! touchdown located by root finding on z_sw with ż_sw < 0, the rigid impact map and leg
 //! relabeling, re-planning of the reference from the controller's estimate, the controller's

@@ -30,7 +30,7 @@ use super::run::{SimulationSetupError, simulate};
 use crate::gait::{Gait, GaitError, GaitOptions, NominalGaitSpec};
 use crate::{BipedParams, NDOF, NPARAMS, Side, StanceModel};
 
-/// The compared controllers (MODEL.md §4.4), plus the exact-model reference. The serde
+/// The compared controllers (docs/model.md §4.4), plus the exact-model reference. The serde
 /// names are the short names of [`Self::name`].
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize, JsonSchema)]
 pub enum ControllerCase {
@@ -88,7 +88,7 @@ impl ControllerCase {
 pub struct ControllerSpec {
     /// Which law.
     pub case: ControllerCase,
-    /// Compensator, sliding, robust and adaptation gains, bounds and β̂(0) (MODEL.md §4.2).
+    /// Compensator, sliding, robust and adaptation gains, bounds and β̂(0) (docs/model.md §4.2).
     pub gains: ArcGains,
     /// K_p of Case 1 and of computed torque (scalar · I, 1/s²; poles −10, −10 for 100, 20).
     pub kp: f64,
@@ -98,7 +98,7 @@ pub struct ControllerSpec {
     pub torque_limit: Option<f64>,
 }
 
-/// The plant's unmodeled term f̃ (MODEL.md §4.3), a sum of the enabled parts (the setup's
+/// The plant's unmodeled term f̃ (docs/model.md §4.3), a sum of the enabled parts (the setup's
 /// `uncertainty` section).
 #[derive(Clone, Copy, Debug, PartialEq, Default, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]

@@ -54,8 +54,8 @@ pub(crate) fn set_swing_foot_velocity(
 
 /// A seeded pre-impact state near the nominal walking pose for `side`: every joint perturbed by
 /// up to ±`dq` rad and ±`dqd` rad/s, the swing foot put on the ground and given the velocity
-/// (vx ∈ ±0.1, vy ∈ ±0.05, vz ∈ [−0.4, −0.05]) m/s (touchdown with small horizontal speed, MODEL.md
-/// §3.2). Right-stance states are mirror images of left-stance samples.
+/// (vx ∈ ±0.1, vy ∈ ±0.05, vz ∈ [−0.4, −0.05]) m/s (touchdown with small horizontal speed,
+/// docs/model.md §3.2). Right-stance states are mirror images of left-stance samples.
 pub(crate) fn walking_state(
     r: &mut ChaCha8Rng,
     side: Side,

@@ -1,10 +1,10 @@
-//! Case 2, adaptive control (AC) baseline (MODEL.md §4.4 [D]), with B_u = I:
+//! Case 2, adaptive control (AC) baseline (docs/model.md §4.4 [D]), with B_u = I:
 //!
 //! u = f0 + Y(q, q̇, q̇_r, q̈_r) β̂ − K_ξ ξ,   β̂̇ = −Γ Yᵀ ξ,
 //!
 //! the ARC law without projection (the estimate is unbounded) and without robust term, on the
 //! same compensator. Default K_ξ = 60 I (= the ARC linear gain K_ξ + K_s inside the boundary
-//! layer; MODEL.md also asks to report K_ξ = 40 I): use `ArcGains::paper().with_k_xi(60.0)`.
+//! layer; K_ξ = 40 I is reported too, docs/model.md §4.4): biped-dyn's `ControllerSpec::paper` sets it.
 //! With V = ½ξᵀMξ + ½β̃ᵀΓ⁻¹β̃ (β̃ = β̂ − β) and f̃ = 0, V̇ = −ξᵀK_ξξ ≤ 0 exactly.
 //!
 //! Controller state x_ctrl = [x_c (n); β̂ (p)]; step-start reset as for ARC (ξ(T_k⁺) = 0,
@@ -23,7 +23,7 @@ pub struct AdaptiveControl<M> {
 }
 
 impl<M: LinearInParameters + Send> AdaptiveControl<M> {
-    /// The default K_ξ = 60 I of MODEL.md §4.4.
+    /// The default K_ξ = 60 I of docs/model.md §4.4.
     pub const DEFAULT_K_XI: f64 = 60.0;
 
     /// Builds the law from the compensator, K_ξ, Γ and β̂(0) of `gains` (the other fields

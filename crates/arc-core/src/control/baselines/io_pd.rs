@@ -1,4 +1,4 @@
-//! Case 1, IO-linearisation + PD baseline (MODEL.md §4.4; inferred from the authors' earlier
+//! Case 1, IO-linearisation + PD baseline (docs/model.md §4.4; inferred from the authors' earlier
 //! IO-linearising controllers, not stated in the paper), with B_u = I: computed torque on the
 //! nominal (wrong) model β̂(0),
 //!
@@ -41,9 +41,9 @@ pub struct IoPd<M> {
 }
 
 impl<M: LinearInParameters + Send> IoPd<M> {
-    /// Default K_p = 100 I (MODEL.md §4.4).
+    /// Default K_p = 100 I (docs/model.md §4.4).
     pub const DEFAULT_KP: f64 = 100.0;
-    /// Default K_d = 20 I (MODEL.md §4.4).
+    /// Default K_d = 20 I (docs/model.md §4.4).
     pub const DEFAULT_KD: f64 = 20.0;
 
     /// Builds the law with K_p, K_d (n × n) and the nominal parameters β̂0 (p).

@@ -1,4 +1,4 @@
-//! Case 3, robust control (RC) baseline (MODEL.md §4.4 [D]), with B_u = I:
+//! Case 3, robust control (RC) baseline (docs/model.md §4.4 [D]), with B_u = I:
 //!
 //! u = f0 + Y(q, q̇, q̇_r, q̈_r) β̂(0) − K_ξ ξ + u_r,
 //!

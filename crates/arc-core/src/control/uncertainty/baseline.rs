@@ -1,4 +1,4 @@
-//! The baseline unmodeled term of the nominal ARC run (MODEL.md §4.3 [D]; the paper never
+//! The baseline unmodeled term of the nominal ARC run (docs/model.md §4.3 [D]; the paper never
 //! gives the f̃ of its Fig. 3, erratum 18):
 //!
 //! f̃_i(t, q̇) = a sin(2π ν t + i) + b tanh(q̇_i / v_s),   i = 1..n (the joint number),
@@ -27,7 +27,7 @@ pub struct BaselineUnmodeled {
 }
 
 impl BaselineUnmodeled {
-    /// The MODEL.md §4.3 defaults (a = 5, ν = 1 Hz, b = 4, v_s = 0.1) for n joints.
+    /// The docs/model.md §4.3 defaults (a = 5, ν = 1 Hz, b = 4, v_s = 0.1) for n joints.
     #[must_use]
     pub fn paper(n: usize) -> Self {
         Self {

@@ -1,5 +1,5 @@
 //! Smoothed joint friction as an unmodeled term (the journal's motivating example of
-//! unmodeled uncertainty; MODEL.md §6.4): per joint
+//! unmodeled uncertainty; docs/model.md §6.4): per joint
 //!
 //! f̃_i(q̇) = F_c,i tanh(q̇_i / v_s,i) + b_i q̇_i,
 //!

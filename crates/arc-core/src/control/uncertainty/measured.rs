@@ -1,5 +1,5 @@
 //! A wrapper that records the norm ‖f̃‖₂ actually seen during a run, so the run can report it
-//! against the h_f assumed by the robust gain h_s = ‖Y‖_F β_M + h_f (MODEL.md §4.3).
+//! against the h_f assumed by the robust gain h_s = ‖Y‖_F β_M + h_f (docs/model.md §4.3).
 
 use crate::control::ControlError;
 use crate::control::uncertainty::{UnmodeledTerm, euclidean_norm};

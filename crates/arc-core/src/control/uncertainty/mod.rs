@@ -1,12 +1,12 @@
 //! Plant-side uncertainty: the unmodeled term f̃(t, q, q̇) of the dynamics
-//! M q̈ + C q̇ + G + f̃(t, q, q̇) = B_u u (paper eq. (1); MODEL.md §1.1, §4.3), and sensor noise.
+//! M q̈ + C q̇ + G + f̃(t, q, q̇) = B_u u (paper eq. (1); docs/model.md §1.1, §4.3), and sensor noise.
 //!
 //! f̃ is a property of the simulated plant, never seen by the controllers; the robust gain
 //! h_s = ‖Y‖_F β_M + h_f assumes ‖f̃‖ ≤ h_f. Each term reports an a-priori
 //! [`UnmodeledTerm::norm_bound`] and [`Measured`] records the norm actually seen in a run so
 //! it can be compared with h_f.
 //!
-//! One idea per file: [`BaselineUnmodeled`] (MODEL.md §4.3 baseline),
+//! One idea per file: [`BaselineUnmodeled`] (docs/model.md §4.3 baseline),
 //! [`SquareWave`] (the robustness-test term), [`SmoothFriction`] (Coulomb + viscous),
 //! [`SumOfTerms`], [`Measured`], [`SensorNoise`] (deterministic, hash-based).
 

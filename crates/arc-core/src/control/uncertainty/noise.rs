@@ -1,4 +1,4 @@
-//! Deterministic sensor noise (MODEL.md §5 robustness studies [D]): per channel j
+//! Deterministic sensor noise (docs/model.md §5 robustness studies [D]): per channel j
 //!
 //! n_j(t) = σ_j · g(seed, k, j),   k = ⌊t/Δ⌋,
 //!

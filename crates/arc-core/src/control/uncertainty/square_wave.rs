@@ -1,9 +1,9 @@
-//! The robustness-test disturbance (MODEL.md §4.3 [D]; the paper's "10·(−1)^(d/2)" is garbled,
+//! The robustness-test disturbance (docs/model.md §4.3 [D]; the paper's "10·(−1)^(d/2)" is garbled,
 //! erratum 17): a per-joint square wave
 //!
 //! d_i(t) = A_i · (−1)^{⌊t/P⌋},
 //!
-//! defaults A_i = 10 N·m, P = 0.2 s (half a step; MODEL.md also asks for the literal P = 2 s).
+//! defaults A_i = 10 N·m, P = 0.2 s (half a step; the literal P = 2 s is run too, docs/model.md §4.3).
 //! ‖d‖ = ‖A‖ (= 30 = h_f for n = 9 and A = 10): adding it to the baseline term can exceed h_f.
 
 use crate::control::ControlError;

@@ -1,5 +1,5 @@
 //! A sum of unmodeled terms, f̃ = Σ_k f̃_k (e.g. the baseline term plus the square wave of the
-//! robustness test, MODEL.md §4.3). Its bound is the triangle-inequality sum of the terms'
+//! robustness test, docs/model.md §4.3). Its bound is the triangle-inequality sum of the terms'
 //! bounds (`None` if any term is unbounded).
 
 use crate::control::ControlError;
