@@ -20,9 +20,11 @@ from __future__ import annotations
 import dataclasses
 import json
 import math
+import types
+import typing
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, TypeVar
 
 import numpy as np
 from numpy.typing import NDArray
@@ -78,33 +80,66 @@ def _out(x: float | None) -> float | None:
     return x if x is not None and math.isfinite(x) else None
 
 
-def _floats(xs: Any) -> tuple[float, ...]:
-    return tuple(_f(x) for x in xs)
-
-
-def _pair(xs: Any) -> tuple[float, float]:
-    a, b = xs
-    return (_f(a), _f(b))
-
-
-def _block(rows: Any) -> tuple[tuple[float, float], tuple[float, float]]:
-    (a, b), (c, d) = rows
-    return ((_f(a), _f(b)), (_f(c), _f(d)))
-
-
 def _jsonable(value: Any) -> Any:
-    """Dataclass fields → JSON-ready values (tuples → lists, non-finite floats → None)."""
+    """Field values → JSON-ready values (records → dicts, tuples → lists, non-finite floats →
+    None)."""
     if isinstance(value, float):
         return _out(value)
+    if hasattr(value, "to_dict"):
+        return value.to_dict()
     if isinstance(value, (tuple, list)):
         return [_jsonable(v) for v in value]
     if isinstance(value, np.ndarray):
         return [_jsonable(float(v)) if value.dtype.kind == "f" else int(v) for v in value]
+    if isinstance(value, Mapping):
+        return dict(value)
     return value
 
 
-def _fields_dict(obj: Any) -> dict[str, Any]:
-    return {f.name: _jsonable(getattr(obj, f.name)) for f in dataclasses.fields(obj)}
+def _read(tp: Any, x: Any) -> Any:
+    """A native / JSON value as a field of type ``tp``: ``float`` (None reads as NaN),
+    ``float | None`` (None or non-finite: None), ``int``, ``bool``, ``str``, tuples (fixed or
+    ``tuple[T, ...]``), a record (its ``from_dict``), a mapping (a dict)."""
+    if tp is float:
+        return _f(x)
+    if tp in (int, bool, str):
+        return tp(x)
+    if isinstance(tp, types.UnionType):
+        return _opt(x)
+    if typing.get_origin(tp) is tuple:
+        args = typing.get_args(tp)
+        if len(args) == 2 and args[1] is Ellipsis:
+            return tuple(_read(args[0], v) for v in x)
+        return tuple(_read(a, v) for a, v in zip(args, x, strict=True))
+    if hasattr(tp, "from_dict"):
+        return tp.from_dict(x)
+    return dict(x)
+
+
+def _value(d: Mapping[str, Any], key: str, tp: Any) -> Any:
+    """``d[key]``; an optional field (``T | None``) may be missing (None)."""
+    return d.get(key) if isinstance(tp, types.UnionType) else d[key]
+
+
+_R = TypeVar("_R", bound="_Record")
+
+
+class _Record:
+    """A frozen dataclass read from the native / JSON dict by its field types (:func:`_read`;
+    a missing optional key reads as None) and written back as a JSON-ready dict (every field,
+    non-finite floats as None, nested records as dicts)."""
+
+    @classmethod
+    def from_dict(cls: type[_R], d: Mapping[str, Any]) -> _R:
+        """From the native / JSON dict."""
+        hints = typing.get_type_hints(cls)
+        names = (f.name for f in dataclasses.fields(cls))  # type: ignore[arg-type]
+        return cls(**{k: _read(hints[k], _value(d, k, hints[k])) for k in names})
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready dict."""
+        fields = dataclasses.fields(self)  # type: ignore[arg-type]
+        return {f.name: _jsonable(getattr(self, f.name)) for f in fields}
 
 
 # ---------------------------------------------------------------------------------------------
@@ -112,7 +147,7 @@ def _fields_dict(obj: Any) -> dict[str, Any]:
 
 
 @dataclass(frozen=True)
-class Spread:
+class Spread(_Record):
     """Spread of a sampled constant (the certificate uses ``max``)."""
 
     n: int
@@ -121,24 +156,9 @@ class Spread:
     mean: float
     median: float
 
-    @classmethod
-    def from_dict(cls, d: Mapping[str, Any]) -> Spread:
-        """From the native / JSON dict."""
-        return cls(
-            n=int(d["n"]),
-            min=_f(d["min"]),
-            max=_f(d["max"]),
-            mean=_f(d["mean"]),
-            median=_f(d["median"]),
-        )
-
-    def to_dict(self) -> dict[str, Any]:
-        """JSON-ready dict."""
-        return _fields_dict(self)
-
 
 @dataclass(frozen=True)
-class TheoremBounds:
+class TheoremBounds(_Record):
     """Every derived quantity of Theorem 1 under one continuous-phase bound."""
 
     #: "paper" (as printed) or "composite" (corrected).
@@ -184,45 +204,9 @@ class TheoremBounds:
         """(C5) and (C6)."""
         return self.c5 and self.c6
 
-    @classmethod
-    def from_dict(cls, d: Mapping[str, Any]) -> TheoremBounds:
-        """From the native / JSON dict."""
-        return cls(
-            rate=str(d["rate"]),
-            mu=_opt(d["mu"]),
-            **{
-                k: _f(d[k])
-                for k in (
-                    "k1",
-                    "k2",
-                    "k3",
-                    "lambda_xi",
-                    "kt1",
-                    "kt2",
-                    "kt3",
-                    "eps",
-                    "l_dx",
-                    "b_parameter",
-                    "dt_min",
-                    "dt_max",
-                    "delta_max",
-                    "b_max",
-                    "c6_margin",
-                )
-            },
-            c5=bool(d["c5"]),
-            c6=bool(d["c6"]),
-            required_dt_min=_opt(d["required_dt_min"]),
-            ultimate_bound=_opt(d["ultimate_bound"]),
-        )
-
-    def to_dict(self) -> dict[str, Any]:
-        """JSON-ready dict."""
-        return _fields_dict(self)
-
 
 @dataclass(frozen=True)
-class Step45:
+class Step45(_Record):
     """One step of inequality (45): V_t(k+1)⁺ ≤ δ_k V_t(k)⁺ + b_k."""
 
     #: k (1-based).
@@ -246,29 +230,9 @@ class Step45:
     #: The continuous-phase bound e^{−k_t3ΔT}V(k)⁺ + (ε/k_t3)(1 − e^{−k_t3ΔT}) on V_t(T_{k+1}⁻).
     v_pre_bound: float
 
-    @classmethod
-    def from_dict(cls, d: Mapping[str, Any]) -> Step45:
-        """From the native / JSON dict."""
-        return cls(
-            k=int(d["k"]),
-            dt=_f(d["dt"]),
-            v_k=_f(d["v_k"]),
-            v_next=_f(d["v_next"]),
-            delta=_f(d["delta"]),
-            b=_f(d["b"]),
-            rhs=_f(d["rhs"]),
-            holds=bool(d["holds"]),
-            v_pre=_opt(d["v_pre"]),
-            v_pre_bound=_f(d["v_pre_bound"]),
-        )
-
-    def to_dict(self) -> dict[str, Any]:
-        """JSON-ready dict."""
-        return _fields_dict(self)
-
 
 @dataclass(frozen=True)
-class ContinuousCheck:
+class ContinuousCheck(_Record):
     """V(t+h) ≤ e^{−k_t3 h}V(t) + (ε/k_t3)(1 − e^{−k_t3 h}) on the sampled intervals."""
 
     intervals: int
@@ -277,20 +241,6 @@ class ContinuousCheck:
     worst_excess: float
     #: Its time (s); None without violations.
     worst_time: float | None
-
-    @classmethod
-    def from_dict(cls, d: Mapping[str, Any]) -> ContinuousCheck:
-        """From the native / JSON dict."""
-        return cls(
-            intervals=int(d["intervals"]),
-            violations=int(d["violations"]),
-            worst_excess=_f(d["worst_excess"]),
-            worst_time=_opt(d["worst_time"]),
-        )
-
-    def to_dict(self) -> dict[str, Any]:
-        """JSON-ready dict."""
-        return _fields_dict(self)
 
 
 @dataclass(frozen=True, eq=False)
@@ -353,7 +303,7 @@ class LyapunovTrace:
 
 
 @dataclass(frozen=True)
-class RateCertificate:
+class RateCertificate(_Record):
     """The certificate under one continuous-phase bound, at its best searched Q_z, σ."""
 
     #: "paper" (as printed) or "composite" (corrected).
@@ -416,47 +366,9 @@ class RateCertificate:
         t = self.trace.post_impact_t[1 : 1 + len(self.steps_45)]
         return t, np.array([s.rhs for s in self.steps_45], dtype=np.float64)
 
-    @classmethod
-    def from_dict(cls, d: Mapping[str, Any]) -> RateCertificate:
-        """From the native / JSON dict."""
-        return cls(
-            name=str(d["name"]),
-            sigma=_f(d["sigma"]),
-            q_block=_block(d["q_block"]),
-            p_block=_block(d["p_block"]),
-            full_residual=_f(d["full_residual"]),
-            lambda_w=_opt(d["lambda_w"]),
-            l_t=Spread.from_dict(d["l_t"]),
-            k_t=Spread.from_dict(d["k_t"]),
-            l_x=Spread.from_dict(d["l_x"]),
-            l_beta=Spread.from_dict(d["l_beta"]),
-            bounds=TheoremBounds.from_dict(d["bounds"]),
-            sigma_profile=tuple(_pair(p) for p in d["sigma_profile"]),
-            evaluations=int(d["evaluations"]),
-            steps_45=tuple(Step45.from_dict(s) for s in d["steps_45"]),
-            violations_45=int(d["violations_45"]),
-            continuous=ContinuousCheck.from_dict(d["continuous"]),
-            continuous_no_eps=ContinuousCheck.from_dict(d["continuous_no_eps"]),
-            final_post_impact_mismatch=_opt(d["final_post_impact_mismatch"]),
-            trace=LyapunovTrace.from_dict(d["trace"]),
-        )
-
-    def to_dict(self) -> dict[str, Any]:
-        """JSON-ready dict."""
-        out: dict[str, Any] = {}
-        for f in dataclasses.fields(self):
-            v = getattr(self, f.name)
-            if hasattr(v, "to_dict"):
-                out[f.name] = v.to_dict()
-            elif f.name == "steps_45":
-                out[f.name] = [s.to_dict() for s in v]
-            else:
-                out[f.name] = _jsonable(v)
-        return out
-
 
 @dataclass(frozen=True)
-class MassBounds:
+class MassBounds(_Record):
     """k_m, k_M over the sampled walking region and how they were sampled."""
 
     #: k_m = min λmin(M), k_M = max λmax(M) (kg·m²).
@@ -476,30 +388,9 @@ class MassBounds:
     trajectory_range: tuple[float, float]
     reference_range: tuple[float, float]
 
-    @classmethod
-    def from_dict(cls, d: Mapping[str, Any]) -> MassBounds:
-        """From the native / JSON dict."""
-        return cls(
-            k_m=_f(d["k_m"]),
-            k_M=_f(d["k_M"]),
-            stride=int(d["stride"]),
-            perturbations=int(d["perturbations"]),
-            envelope_factor=_f(d["envelope_factor"]),
-            seed=int(d["seed"]),
-            envelope=_floats(d["envelope"]),
-            reference_points=int(d["reference_points"]),
-            evaluations=int(d["evaluations"]),
-            trajectory_range=_pair(d["trajectory_range"]),
-            reference_range=_pair(d["reference_range"]),
-        )
-
-    def to_dict(self) -> dict[str, Any]:
-        """JSON-ready dict."""
-        return _fields_dict(self)
-
 
 @dataclass(frozen=True)
-class Certificate:
+class Certificate(_Record):
     """Theorem 1 for one setup and its run (``biped_dyn::certificate::Certificate``).
 
     Per-bound constants (k_t1..3, L_T, k_T, L_x, L_β, δ_max, b_max, margin, …) are in
@@ -605,20 +496,6 @@ class Certificate:
         """The Rust report as Markdown."""
         return self.markdown
 
-    def to_dict(self) -> dict[str, Any]:
-        """JSON-ready dict: every typed field (non-finite floats as None), the V_t traces, the
-        Rust report (``report``, parsed JSON) and its Markdown."""
-        out: dict[str, Any] = {}
-        for f in dataclasses.fields(self):
-            v = getattr(self, f.name)
-            if hasattr(v, "to_dict"):
-                out[f.name] = v.to_dict()
-            elif f.name == "report":
-                out[f.name] = dict(v)
-            else:
-                out[f.name] = _jsonable(v)
-        return out
-
     def to_json(self, indent: int | None = None) -> str:
         """:meth:`to_dict` as strict JSON text."""
         return json.dumps(self.to_dict(), indent=indent, allow_nan=False, ensure_ascii=False)
@@ -627,32 +504,8 @@ class Certificate:
     def from_dict(cls, d: Mapping[str, Any]) -> Certificate:
         """From :meth:`to_dict`'s dict or the native one (``report`` as JSON text)."""
         report = d["report"]
-        if isinstance(report, str):
-            report = json.loads(report)
-        return cls(
-            outcome=str(d["outcome"]),
-            steps=int(d["steps"]),
-            integrator=str(d["integrator"]),
-            omega_c=_opt(d["omega_c"]),
-            k_xi=_f(d["k_xi"]),
-            c5=bool(d["c5"]),
-            paper_coordinates=TheoremBounds.from_dict(d["paper_coordinates"]),
-            mass=MassBounds.from_dict(d["mass"]),
-            lambda_xi=_f(d["lambda_xi"]),
-            jump_samples=int(d["jump_samples"]),
-            k_t_observed=_floats(d["k_t_observed"]),
-            nominal_residual_max=_f(d["nominal_residual_max"]),
-            beta_errors=_floats(d["beta_errors"]),
-            durations=_floats(d["durations"]),
-            dt_min=_f(d["dt_min"]),
-            dt_max=_f(d["dt_max"]),
-            plan_duration_limits=_pair(d["plan_duration_limits"]),
-            eps_max=_f(d["eps_max"]),
-            beta_m=_f(d["beta_m"]),
-            paper=RateCertificate.from_dict(d["paper"]),
-            composite=RateCertificate.from_dict(d["composite"]),
-            markdown=str(d["markdown"]),
-            report=dict(report),
+        return super().from_dict(
+            {**d, "report": json.loads(report) if isinstance(report, str) else report}
         )
 
     @classmethod
@@ -754,7 +607,7 @@ def gains_with(setup: SimulationSetup, omega: float, k_xi: float) -> SimulationS
 
 
 @dataclass(frozen=True)
-class GainPoint:
+class GainPoint(_Record):
     """One (ω_c, k_ξ) of a scan: best (C6) margins (s⁻¹), their σ and δ_max."""
 
     omega: float
@@ -804,7 +657,7 @@ class GainScan:
         return {
             "outcome": self.outcome,
             "steps": self.steps,
-            "points": [_fields_dict(p) for p in self.points],
+            "points": [p.to_dict() for p in self.points],
         }
 
 
@@ -825,7 +678,7 @@ def scan_gains(
     s = _resolve(setup, steps)
     opts = (CertificateOptions.coarse() if options is None else options).to_dict()
     d = _native.scan_gains(s.to_dict(), [float(w) for w in omegas], [float(k) for k in k_xis], opts)
-    points = tuple(GainPoint(**{k: float(v) for k, v in p.items()}) for p in d["points"])
+    points = tuple(GainPoint.from_dict(p) for p in d["points"])
     return GainScan(
         outcome=str(d["outcome"]), steps=int(d["steps"]), points=points, markdown=d["markdown"]
     )

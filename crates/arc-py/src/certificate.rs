@@ -1,185 +1,50 @@
 //! `_native.certify` / `_native.scan_gains`: the Theorem 1 certificate of a setup
-//! (`biped_dyn::certificate`, docs/theorem1.md). A setup dict and an options dict in; the run
-//! and the certificate are computed with the GIL released; a nested dict out, with the same
-//! structure as `arcbiped.certificate.Certificate.to_dict()` (floats as computed, possibly
-//! infinite or NaN; the Python side maps those to None), plus the Rust report's Markdown and
+//! (`biped_dyn::certificate`, docs/theorem1.md). A setup dict and an options dict in, read and
+//! checked by the core (`CertificateOptions::from_tree`, `certifiable`, `read_grid`); the run
+//! and the certificate are computed with the GIL released; out, the core's serialized report
+//! (`crate::serialize`, floats as computed, possibly infinite or NaN; the Python side maps
+//! those to None) with the V_t traces as numpy arrays, plus the Rust report's Markdown and
 //! JSON text. A panic inside the core is caught and raised as `ArcError`.
 
-use arc_core::stability::{ContinuousRate, SearchSpace, Spread, StabilityError, TheoremBounds};
+use arc_core::stability::{SearchSpace, StabilityError};
 use biped_dyn::certificate::report::gain_scan_markdown;
 use biped_dyn::certificate::{
-    Certificate, CertificateError, CertificateOptions, ContinuousCheck, GainPoint, LyapunovTrace,
-    MassBounds, RateCertificate, analyze, certify_analysis, check_gains, scan_gains as core_scan,
-    trace_of,
+    Certificate, CertificateError, CertificateOptions, LyapunovTrace, analyze, certifiable,
+    certify_analysis, read_grid, scan_gains as core_scan, trace_of,
 };
-use biped_dyn::simulation::{ControllerCase, Setup, SetupError, SimulationResult};
-use nalgebra::DMatrix;
+use biped_dyn::simulation::{KeyError, Setup, SetupError, SimulationResult};
 use numpy::{IntoPyArray, PyArray1};
 use pyo3::prelude::*;
-use pyo3::types::{PyBool, PyDict, PyList};
+use pyo3::types::PyDict;
 
 use crate::errors::{
     ErrorKind, Panic, catch_panic, dynamics_kind, gait_kind, new_err, setup_err, setup_kind,
 };
-use crate::tree::read_setup_py;
+use crate::serialize::to_python;
+use crate::tree::{read_setup_py, to_value};
 
-/// Keys of the options dict.
-const OPTION_KEYS: [&str; 10] = [
-    "segment_points",
-    "stride",
-    "perturbations",
-    "envelope_factor",
-    "seed",
-    "sigma",
-    "ratio",
-    "coupling",
-    "scale",
-    "refine_iterations",
-];
-
-fn invalid(py: Python<'_>, msg: impl Into<String>) -> PyErr {
-    new_err(py, ErrorKind::InvalidParameter, msg)
+/// A key error of the options, grids or setup preconditions, as its Python exception.
+fn key_err(py: Python<'_>, e: KeyError) -> PyErr {
+    setup_err(py, &SetupError::Key(e), "")
 }
 
-fn repr(value: &Bound<'_, PyAny>) -> String {
-    value
-        .repr()
-        .map_or_else(|_| "<unprintable>".to_owned(), |r| r.to_string())
-}
-
-fn read_int(py: Python<'_>, key: &str, value: &Bound<'_, PyAny>, min: u64) -> PyResult<u64> {
-    let bad = || {
-        invalid(
-            py,
-            format!(
-                "options.{key}: expected an integer >= {min}, got {}",
-                repr(value)
-            ),
-        )
-    };
-    if value.is_instance_of::<PyBool>() {
-        return Err(bad());
-    }
-    let v: u64 = value.extract().map_err(|_| bad())?;
-    if v >= min { Ok(v) } else { Err(bad()) }
-}
-
-fn read_usize(py: Python<'_>, key: &str, value: &Bound<'_, PyAny>, min: u64) -> PyResult<usize> {
-    let v = read_int(py, key, value, min)?;
-    usize::try_from(v).map_err(|_| invalid(py, format!("options.{key}: {v} is too large")))
-}
-
-fn read_float(
-    py: Python<'_>,
-    key: &str,
-    value: &Bound<'_, PyAny>,
-    ok: fn(f64) -> bool,
-    what: &str,
-) -> PyResult<f64> {
-    let bad = || invalid(py, format!("{key}: expected {what}, got {}", repr(value)));
-    if value.is_instance_of::<PyBool>() {
-        return Err(bad());
-    }
-    let v: f64 = value.extract().map_err(|_| bad())?;
-    if v.is_finite() && ok(v) {
-        Ok(v)
-    } else {
-        Err(bad())
-    }
-}
-
-/// A non-empty list of numbers satisfying `ok`.
-fn read_list(
-    py: Python<'_>,
-    key: &str,
-    value: &Bound<'_, PyAny>,
-    ok: fn(f64) -> bool,
-    what: &str,
-) -> PyResult<Vec<f64>> {
-    let list = value.cast::<PyList>().map_err(|_| {
-        invalid(
-            py,
-            format!(
-                "{key}: expected a non-empty list of {what}, got {}",
-                repr(value)
-            ),
-        )
-    })?;
-    if list.is_empty() {
-        return Err(invalid(
-            py,
-            format!("{key}: expected a non-empty list of {what}, got []"),
-        ));
-    }
-    list.iter()
-        .enumerate()
-        .map(|(i, item)| read_float(py, &format!("{key}[{i}]"), &item, ok, what))
-        .collect()
-}
-
-fn positive(v: f64) -> bool {
-    v > 0.0
-}
-
-fn non_negative(v: f64) -> bool {
-    v >= 0.0
-}
-
-fn open_unit(v: f64) -> bool {
-    v > -1.0 && v < 1.0
-}
-
-/// Reads the options dict (None or missing/None keys: Rust's defaults).
+/// Reads the options dict (None or missing/None keys: Rust's defaults) through the core's
+/// reader.
 fn read_options(
     py: Python<'_>,
     options: Option<&Bound<'_, PyAny>>,
 ) -> PyResult<CertificateOptions> {
-    let mut o = CertificateOptions::default();
-    let Some(value) = options.filter(|v| !v.is_none()) else {
-        return Ok(o);
+    let tree = match options {
+        Some(value) => to_value(value, "options")?,
+        None => serde_json::Value::Null,
     };
-    let dict = value
-        .cast::<PyDict>()
-        .map_err(|_| invalid(py, format!("options: expected a dict, got {}", repr(value))))?;
-    for (key, item) in dict.iter() {
-        let name: String = key.extract().map_err(|_| {
-            invalid(
-                py,
-                format!("options: keys must be strings, got {}", repr(&key)),
-            )
-        })?;
-        if !OPTION_KEYS.contains(&name.as_str()) {
-            return Err(invalid(
-                py,
-                format!(
-                    "options.{name}: unknown key (expected one of: {})",
-                    OPTION_KEYS.join(", ")
-                ),
-            ));
-        }
-        if item.is_none() {
-            continue;
-        }
-        let key = format!("options.{name}");
-        match name.as_str() {
-            "segment_points" => o.segment_points = read_usize(py, &name, &item, 1)?,
-            "stride" => o.region.stride = read_usize(py, &name, &item, 1)?,
-            "perturbations" => o.region.perturbations = read_usize(py, &name, &item, 0)?,
-            "envelope_factor" => {
-                o.region.envelope_factor =
-                    read_float(py, &key, &item, non_negative, "a non-negative number")?;
-            }
-            "seed" => o.region.seed = read_int(py, &name, &item, 0)?,
-            "sigma" => o.search.sigma = read_list(py, &key, &item, positive, "numbers > 0")?,
-            "ratio" => o.search.ratio = read_list(py, &key, &item, positive, "numbers > 0")?,
-            "coupling" => {
-                o.search.coupling = read_list(py, &key, &item, open_unit, "numbers in (-1, 1)")?;
-            }
-            "scale" => o.search.scale = read_list(py, &key, &item, positive, "numbers > 0")?,
-            _ => o.search.refine_iterations = read_usize(py, &name, &item, 0)?,
-        }
-    }
-    Ok(o)
+    CertificateOptions::from_tree(&tree).map_err(|e| key_err(py, e))
+}
+
+/// Reads one gain-scan grid through the core's reader.
+fn read_grid_py(name: &str, values: &Bound<'_, PyAny>) -> PyResult<Vec<f64>> {
+    let tree = to_value(values, name)?;
+    read_grid(name, &tree).map_err(|e| key_err(values.py(), e))
 }
 
 /// Everything that can go wrong inside the detached computation.
@@ -229,26 +94,11 @@ fn failure_err(py: Python<'_>, f: &Failure) -> PyErr {
     }
 }
 
-/// Reads the setup and checks, before anything runs, that it can be certified: the ARC law
-/// with uniform compensator gains.
+/// Reads the setup and checks, before anything runs, that it can be certified
+/// (`biped_dyn::certificate::certifiable`).
 fn certifiable_setup(setup: &Bound<'_, PyAny>) -> PyResult<Setup> {
-    let py = setup.py();
     let s = read_setup_py(setup)?;
-    if s.controller.case != ControllerCase::Arc {
-        return Err(invalid(
-            py,
-            format!(
-                "controller.case: Theorem 1 is about the ARC law (case \"arc\"), got {:?}",
-                s.controller.case.name()
-            ),
-        ));
-    }
-    check_gains(&s.controller.gains).map_err(|e| {
-        invalid(
-            py,
-            format!("controller.gains: {e} (the certificate needs A_c, B_c, C_c, D_c, K_xi = scalar · I)"),
-        )
-    })?;
+    certifiable(&s).map_err(|e| key_err(setup.py(), e))?;
     Ok(s)
 }
 
@@ -267,65 +117,6 @@ fn run_with_steps(s: &Setup) -> Result<SimulationResult, Failure> {
         )));
     }
     Ok(r)
-}
-
-fn spread_dict<'py>(py: Python<'py>, s: &Spread) -> PyResult<Bound<'py, PyDict>> {
-    let d = PyDict::new(py);
-    d.set_item("n", s.n)?;
-    d.set_item("min", s.min)?;
-    d.set_item("max", s.max)?;
-    d.set_item("mean", s.mean)?;
-    d.set_item("median", s.median)?;
-    Ok(d)
-}
-
-fn bounds_dict<'py>(py: Python<'py>, b: &TheoremBounds) -> PyResult<Bound<'py, PyDict>> {
-    let d = PyDict::new(py);
-    match b.rate {
-        ContinuousRate::Paper => {
-            d.set_item("rate", "paper")?;
-            d.set_item("mu", py.None())?;
-        }
-        ContinuousRate::Composite { mu, .. } => {
-            d.set_item("rate", "composite")?;
-            d.set_item("mu", mu)?;
-        }
-    }
-    d.set_item("k1", b.lyapunov.k1)?;
-    d.set_item("k2", b.lyapunov.k2)?;
-    d.set_item("k3", b.lyapunov.k3)?;
-    d.set_item("lambda_xi", b.lambda_xi)?;
-    d.set_item("kt1", b.kt1)?;
-    d.set_item("kt2", b.kt2)?;
-    d.set_item("kt3", b.kt3)?;
-    d.set_item("eps", b.eps)?;
-    d.set_item("l_dx", b.l_dx)?;
-    d.set_item("b_parameter", b.b_parameter)?;
-    d.set_item("dt_min", b.dt_min)?;
-    d.set_item("dt_max", b.dt_max)?;
-    d.set_item("delta_max", b.delta_max)?;
-    d.set_item("b_max", b.b_max)?;
-    d.set_item("c5", b.c5)?;
-    d.set_item("c6", b.c6)?;
-    d.set_item("c6_margin", b.c6_margin)?;
-    d.set_item("required_dt_min", b.required_dt_min)?;
-    d.set_item("ultimate_bound", b.ultimate_bound)?;
-    Ok(d)
-}
-
-fn matrix_rows(m: &DMatrix<f64>) -> Vec<Vec<f64>> {
-    (0..m.nrows())
-        .map(|i| (0..m.ncols()).map(|j| m[(i, j)]).collect())
-        .collect()
-}
-
-fn continuous_dict<'py>(py: Python<'py>, c: &ContinuousCheck) -> PyResult<Bound<'py, PyDict>> {
-    let d = PyDict::new(py);
-    d.set_item("intervals", c.intervals)?;
-    d.set_item("violations", c.violations)?;
-    d.set_item("worst_excess", c.worst_excess)?;
-    d.set_item("worst_time", c.worst_time)?;
-    Ok(d)
 }
 
 fn trace_dict<'py>(py: Python<'py>, t: &LyapunovTrace) -> PyResult<Bound<'py, PyDict>> {
@@ -349,99 +140,20 @@ fn trace_dict<'py>(py: Python<'py>, t: &LyapunovTrace) -> PyResult<Bound<'py, Py
     Ok(d)
 }
 
-fn rate_dict<'py>(
-    py: Python<'py>,
-    r: &RateCertificate,
-    trace: &LyapunovTrace,
-) -> PyResult<Bound<'py, PyDict>> {
-    let d = PyDict::new(py);
-    d.set_item("name", r.name)?;
-    d.set_item("sigma", r.sigma)?;
-    d.set_item("q_block", matrix_rows(&r.q_block))?;
-    d.set_item("p_block", matrix_rows(&r.p_block))?;
-    d.set_item("full_residual", r.full_residual)?;
-    d.set_item("lambda_w", r.lambda_w)?;
-    d.set_item("l_t", spread_dict(py, &r.jump.l_t)?)?;
-    d.set_item("k_t", spread_dict(py, &r.jump.k_t)?)?;
-    d.set_item("l_x", spread_dict(py, &r.jump.l_x)?)?;
-    d.set_item("l_beta", spread_dict(py, &r.jump.l_beta)?)?;
-    d.set_item("bounds", bounds_dict(py, &r.bounds)?)?;
-    let profile: Vec<(f64, f64)> = r.sigma_profile.clone();
-    d.set_item("sigma_profile", profile)?;
-    d.set_item("evaluations", r.evaluations)?;
-    let steps = PyList::empty(py);
-    for s in &r.steps {
-        let sd = PyDict::new(py);
-        sd.set_item("k", s.k)?;
-        sd.set_item("dt", s.dt)?;
-        sd.set_item("v_k", s.v_k)?;
-        sd.set_item("v_next", s.v_next)?;
-        sd.set_item("delta", s.delta)?;
-        sd.set_item("b", s.b)?;
-        sd.set_item("rhs", s.rhs)?;
-        sd.set_item("holds", s.holds)?;
-        sd.set_item("v_pre", s.v_pre)?;
-        sd.set_item("v_pre_bound", s.v_pre_bound)?;
-        steps.append(sd)?;
-    }
-    d.set_item("steps_45", steps)?;
-    d.set_item("violations_45", r.violations_45)?;
-    d.set_item("continuous", continuous_dict(py, &r.continuous)?)?;
-    d.set_item(
-        "continuous_no_eps",
-        continuous_dict(py, &r.continuous_no_eps)?,
-    )?;
-    d.set_item("final_post_impact_mismatch", r.final_post_impact_mismatch)?;
-    d.set_item("trace", trace_dict(py, trace)?)?;
-    Ok(d)
-}
-
-fn mass_dict<'py>(py: Python<'py>, m: &MassBounds) -> PyResult<Bound<'py, PyDict>> {
-    let d = PyDict::new(py);
-    d.set_item("k_m", m.k_m)?;
-    d.set_item("k_M", m.k_big_m)?;
-    d.set_item("stride", m.sampling.stride)?;
-    d.set_item("perturbations", m.sampling.perturbations)?;
-    d.set_item("envelope_factor", m.sampling.envelope_factor)?;
-    d.set_item("seed", m.sampling.seed)?;
-    d.set_item("envelope", m.envelope.to_vec())?;
-    d.set_item("reference_points", m.reference_points)?;
-    d.set_item("evaluations", m.evaluations)?;
-    d.set_item("trajectory_range", m.trajectory_range)?;
-    d.set_item("reference_range", m.reference_range)?;
-    Ok(d)
-}
-
+/// The certificate's serialized dict, each bound with its V_t trace (numpy arrays) as
+/// `trace`, plus the Rust report as `markdown` and `report` (JSON text).
 fn certificate_dict<'py>(
     py: Python<'py>,
     c: &Certificate,
     traces: &[LyapunovTrace; 2],
 ) -> PyResult<Bound<'py, PyDict>> {
-    let d = PyDict::new(py);
-    d.set_item("outcome", c.outcome.as_str())?;
-    d.set_item("steps", c.steps)?;
-    d.set_item("integrator", c.integrator.as_str())?;
-    d.set_item("omega_c", c.gains_summary.0)?;
-    d.set_item("k_xi", c.gains_summary.1)?;
-    d.set_item("c5", c.c5)?;
-    d.set_item(
-        "paper_coordinates",
-        bounds_dict(py, &c.paper_coordinates_bounds)?,
-    )?;
-    d.set_item("mass", mass_dict(py, &c.mass)?)?;
-    d.set_item("lambda_xi", c.lambda_xi)?;
-    d.set_item("jump_samples", c.jump_samples)?;
-    d.set_item("k_t_observed", c.k_t_observed.clone())?;
-    d.set_item("nominal_residual_max", c.nominal_residual_max)?;
-    d.set_item("beta_errors", c.beta_errors.clone())?;
-    d.set_item("durations", c.durations.clone())?;
-    d.set_item("dt_min", c.dt.0)?;
-    d.set_item("dt_max", c.dt.1)?;
-    d.set_item("plan_duration_limits", c.plan_duration_limits)?;
-    d.set_item("eps_max", c.eps_max)?;
-    d.set_item("beta_m", c.beta_m)?;
-    d.set_item("paper", rate_dict(py, &c.paper, &traces[0])?)?;
-    d.set_item("composite", rate_dict(py, &c.composite, &traces[1])?)?;
+    let d = to_python(py, c)?.cast_into::<PyDict>()?;
+    for (rate, trace) in ["paper", "composite"].iter().zip(traces) {
+        let bound = d
+            .get_item(rate)?
+            .ok_or_else(|| new_err(py, ErrorKind::Arc, format!("certificate: no {rate} bound")))?;
+        bound.set_item("trace", trace_dict(py, trace)?)?;
+    }
     d.set_item("markdown", c.to_markdown())?;
     d.set_item("report", c.to_json())?;
     Ok(d)
@@ -489,19 +201,6 @@ pub fn certify<'py>(
     }
 }
 
-fn point_dict<'py>(py: Python<'py>, p: &GainPoint) -> PyResult<Bound<'py, PyDict>> {
-    let d = PyDict::new(py);
-    d.set_item("omega", p.omega)?;
-    d.set_item("k_xi", p.k_xi)?;
-    d.set_item("paper_margin", p.paper_margin)?;
-    d.set_item("paper_sigma", p.paper_sigma)?;
-    d.set_item("paper_delta", p.paper_delta)?;
-    d.set_item("composite_margin", p.composite_margin)?;
-    d.set_item("composite_sigma", p.composite_sigma)?;
-    d.set_item("composite_delta", p.composite_delta)?;
-    Ok(d)
-}
-
 /// Simulates a setup (GIL released) and scans the compensator frequency ω_c (double pole at
 /// −ω_c: A_c = 0, B_c = ω_c² I, C_c = I, D_c = 2ω_c I) × K_ξ = k_ξ I
 /// (``biped_dyn::certificate::scan_gains``): the best (C6) margins under both bounds, on the
@@ -524,8 +223,8 @@ pub fn scan_gains<'py>(
 ) -> PyResult<Bound<'py, PyDict>> {
     let py = setup.py();
     let s = certifiable_setup(setup)?;
-    let omegas = read_list(py, "omegas", omegas, positive, "numbers > 0")?;
-    let k_xis = read_list(py, "k_xis", k_xis, positive, "numbers > 0")?;
+    let omegas = read_grid_py("omegas", omegas)?;
+    let k_xis = read_grid_py("k_xis", k_xis)?;
     let opts = read_options(py, options)?;
     let search: SearchSpace = opts.search.clone();
     let out = py.detach(|| {
@@ -541,11 +240,7 @@ pub fn scan_gains<'py>(
             let d = PyDict::new(py);
             d.set_item("outcome", outcome)?;
             d.set_item("steps", steps)?;
-            let list = PyList::empty(py);
-            for p in &points {
-                list.append(point_dict(py, p)?)?;
-            }
-            d.set_item("points", list)?;
+            d.set_item("points", to_python(py, &points)?)?;
             d.set_item("markdown", gain_scan_markdown(&points))?;
             Ok(d)
         }

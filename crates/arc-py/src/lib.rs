@@ -13,6 +13,7 @@ pub mod gait;
 pub mod metrics;
 pub mod rapier;
 pub mod robot;
+pub mod serialize;
 pub mod setup;
 pub mod simulation;
 pub mod tree;

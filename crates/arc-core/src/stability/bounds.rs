@@ -17,12 +17,13 @@
 //!   most b_max/(1 − δ_max).
 
 use nalgebra::DMatrix;
+use serde::Serialize;
 
 use super::hurwitz::symmetric_eigen_range;
 use super::lyapunov::LyapunovSolution;
 
 /// k1, k2, k3 of eq. (23).
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct LyapunovConstants {
     /// λmin(P_z).
     pub k1: f64,
@@ -98,8 +99,10 @@ impl JumpConstants {
     }
 }
 
-/// Which continuous-phase bound is used.
-#[derive(Clone, Copy, Debug, PartialEq)]
+/// Which continuous-phase bound is used; serialized as `rate: "paper"` or
+/// `rate: "composite"` beside its data.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[serde(tag = "rate", rename_all = "lowercase")]
 pub enum ContinuousRate {
     /// As printed in the paper (k_t3 = min(k3, λ_ξ)); not established (erratum 8).
     Paper,
@@ -131,12 +134,15 @@ pub fn composite_rate(p: &DMatrix<f64>, q: &DMatrix<f64>, k_xi: &DMatrix<f64>, m
     symmetric_eigen_range("W_mu", &w).map_or(f64::NAN, |(lo, _)| lo)
 }
 
-/// Every derived quantity of Theorem 1.
-#[derive(Clone, Copy, Debug, PartialEq)]
+/// Every derived quantity of Theorem 1; serialized flat (the rate's and k1, k2, k3 beside the
+/// rest).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct TheoremBounds {
     /// The rate bound used.
+    #[serde(flatten)]
     pub rate: ContinuousRate,
     /// k1, k2, k3.
+    #[serde(flatten)]
     pub lyapunov: LyapunovConstants,
     /// λ_ξ = 2λmin(K_ξ)/k_M.
     pub lambda_xi: f64,

@@ -11,11 +11,12 @@ use std::fmt::Display;
 use std::ops::Range;
 
 use nalgebra::DMatrix;
+use serde::Serialize;
 
 use super::StabilityError;
 
 /// Spread statistics of a sampled quantity.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct Spread {
     /// Number of samples.
     pub n: usize,

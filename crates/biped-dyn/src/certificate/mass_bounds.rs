@@ -9,6 +9,7 @@
 
 use arc_core::stability::symmetric_eigen_range;
 use nalgebra::DMatrix;
+use serde::Serialize;
 
 use crate::simulation::SimulationResult;
 use crate::{Biped, BipedParams, NDOF, Side};
@@ -16,7 +17,7 @@ use crate::{Biped, BipedParams, NDOF, Side};
 use super::CertificateError;
 
 /// How the walking region is sampled.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct RegionSampling {
     /// Use every `stride`-th recorded row as a reference point.
     pub stride: usize,
@@ -39,14 +40,17 @@ impl Default for RegionSampling {
     }
 }
 
-/// The bounds and how they were obtained.
-#[derive(Clone, Debug, PartialEq)]
+/// The bounds and how they were obtained. Serialized flat (the sampling's keys beside the
+/// bounds), k_M as `k_M`.
+#[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct MassBounds {
     /// k_m = min λmin(M) over the samples (kg·m²).
     pub k_m: f64,
     /// k_M = max λmax(M) over the samples (kg·m²).
+    #[serde(rename = "k_M")]
     pub k_big_m: f64,
     /// The sampling used.
+    #[serde(flatten)]
     pub sampling: RegionSampling,
     /// The envelope per joint (rad).
     pub envelope: [f64; NDOF],

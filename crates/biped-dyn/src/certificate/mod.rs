@@ -17,6 +17,7 @@
 
 pub mod jump_map;
 pub mod mass_bounds;
+pub mod options;
 /// Markdown and JSON text of a certificate.
 pub mod report;
 pub mod trace;
@@ -30,6 +31,8 @@ use arc_core::stability::{
     TheoremBounds, composite_rate, scaled_a, search_q_and_scaling, solve_lyapunov, theorem_bounds,
 };
 use nalgebra::DMatrix;
+use serde::Serialize;
+use serde::ser::{SerializeMap, Serializer};
 use thiserror::Error;
 
 use crate::NDOF;
@@ -38,6 +41,7 @@ use crate::simulation::{Setup, SetupError, SimulationResult};
 
 pub use jump_map::{ImpactContext, JumpJacobian, JumpSpreads, replay_impacts, sample_jacobians};
 pub use mass_bounds::{MassBounds, RegionSampling, walking_region_mass_bounds};
+pub use options::{CertificateOptions, certifiable, read_grid};
 pub use trace::{
     ContinuousCheck, LyapunovTrace, Step45, TraceWeights, check_45, check_continuous,
     lyapunov_trace,
@@ -61,27 +65,6 @@ pub enum CertificateError {
     /// The data do not allow the computation.
     #[error("{0}")]
     Data(String),
-}
-
-/// Sampling and search settings.
-#[derive(Clone, Debug, PartialEq)]
-pub struct CertificateOptions {
-    /// Walking-region sampling for k_m, k_M.
-    pub region: RegionSampling,
-    /// Points per impact on the nominal → actual segment for the reset-map Jacobians (≥ 1).
-    pub segment_points: usize,
-    /// The Q_z / σ search.
-    pub search: SearchSpace,
-}
-
-impl Default for CertificateOptions {
-    fn default() -> Self {
-        Self {
-            region: RegionSampling::default(),
-            segment_points: 3,
-            search: SearchSpace::default(),
-        }
-    }
 }
 
 /// Gain-independent data of a run: impacts, reset-map Jacobians, mass bounds, timing.
@@ -143,21 +126,28 @@ pub fn analyze(
 }
 
 /// The certificate under one continuous-phase bound, at its best searched point.
-#[derive(Clone, Debug, PartialEq)]
+/// Serialized with the per-joint blocks as lists of rows, the reset-map spreads beside the
+/// rest, `steps` as `steps_45`; without the Lyapunov constants (in `bounds`) and the
+/// post-impact sequence (in the trace).
+#[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct RateCertificate {
     /// "paper" or "composite".
     pub name: &'static str,
     /// σ of z′ = (σ x_c, e).
     pub sigma: f64,
     /// Q_z′ per-joint block (2 × 2).
+    #[serde(serialize_with = "rows")]
     pub q_block: DMatrix<f64>,
     /// P_z′ per-joint block (2 × 2).
+    #[serde(serialize_with = "rows")]
     pub p_block: DMatrix<f64>,
     /// Residual of the full 18 × 18 Lyapunov equation at this point.
     pub full_residual: f64,
     /// k1, k2, k3.
+    #[serde(skip)]
     pub lyapunov: LyapunovConstants,
     /// L_T, L_x, L_β, k_T with spreads (in these coordinates).
+    #[serde(flatten)]
     pub jump: JumpSpreads,
     /// λmin(W_μ) (composite only; NaN for the paper's bound).
     pub lambda_w: f64,
@@ -168,6 +158,7 @@ pub struct RateCertificate {
     /// Margin evaluations of the search.
     pub evaluations: usize,
     /// (45) step by step (only for the gains of the simulated run).
+    #[serde(rename = "steps_45")]
     pub steps: Vec<Step45>,
     /// Number of (45) violations.
     pub violations_45: usize,
@@ -176,9 +167,38 @@ pub struct RateCertificate {
     /// The same with ε = 0 (pure exponential decay at k_t3).
     pub continuous_no_eps: ContinuousCheck,
     /// The trace's post-impact sequence (T_k, V(T_k⁺)).
+    #[serde(skip)]
     pub post_impact: Vec<(f64, f64)>,
     /// Consistency of the replayed jump map with the recorded final post-impact row.
     pub final_post_impact_mismatch: Option<f64>,
+}
+
+/// A matrix as a list of rows.
+fn rows<S: Serializer>(m: &DMatrix<f64>, s: S) -> Result<S::Ok, S::Error> {
+    s.collect_seq(
+        m.row_iter()
+            .map(|r| r.iter().copied().collect::<Vec<f64>>()),
+    )
+}
+
+/// A pair as two named keys.
+fn pair_keys<S: Serializer>(
+    pair: (f64, f64),
+    keys: [&'static str; 2],
+    s: S,
+) -> Result<S::Ok, S::Error> {
+    let mut m = s.serialize_map(Some(2))?;
+    m.serialize_entry(keys[0], &pair.0)?;
+    m.serialize_entry(keys[1], &pair.1)?;
+    m.end()
+}
+
+fn gains_keys<S: Serializer>(pair: &(f64, f64), s: S) -> Result<S::Ok, S::Error> {
+    pair_keys(*pair, ["omega_c", "k_xi"], s)
+}
+
+fn dt_keys<S: Serializer>(pair: &(f64, f64), s: S) -> Result<S::Ok, S::Error> {
+    pair_keys(*pair, ["dt_min", "dt_max"], s)
 }
 
 impl RateCertificate {
@@ -189,8 +209,10 @@ impl RateCertificate {
     }
 }
 
-/// Everything of Section IV for one setup and run.
-#[derive(Clone, Debug, PartialEq)]
+/// Everything of Section IV for one setup and run. Serialized with ω_c, k_ξ and ΔT_min,
+/// ΔT_max as named keys (`omega_c`, `k_xi`, `dt_min`, `dt_max`) and the paper-coordinate
+/// bounds as `paper_coordinates` (their k1, k2, k3 included).
+#[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Certificate {
     /// How the run ended.
     pub outcome: String,
@@ -199,12 +221,15 @@ pub struct Certificate {
     /// Integrator of the run.
     pub integrator: String,
     /// Compensator frequency ω_c if B_c = ω² I, D_c = 2ω I (else NaN), and λmin(K_ξ).
+    #[serde(flatten, serialize_with = "gains_keys")]
     pub gains_summary: (f64, f64),
     /// (C5): A_z Hurwitz.
     pub c5: bool,
     /// k1, k2, k3 in the paper's coordinates with Q_z = I (docs/model.md §6.2).
+    #[serde(skip)]
     pub paper_coordinates: LyapunovConstants,
     /// Theorem 1 in the paper's coordinates, Q_z = I, paper's rate.
+    #[serde(rename = "paper_coordinates")]
     pub paper_coordinates_bounds: TheoremBounds,
     /// k_m, k_M and their sampling.
     pub mass: MassBounds,
@@ -221,6 +246,7 @@ pub struct Certificate {
     /// Step durations (s).
     pub durations: Vec<f64>,
     /// ΔT_min, ΔT_max used (s).
+    #[serde(flatten, serialize_with = "dt_keys")]
     pub dt: (f64, f64),
     /// Plan-side duration limits (s).
     pub plan_duration_limits: (f64, f64),
@@ -595,7 +621,7 @@ pub fn gains_with(base: &ArcGains, omega: f64, k_xi: f64) -> ArcGains {
 }
 
 /// One point of a gain scan.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct GainPoint {
     /// ω_c.
     pub omega: f64,

@@ -12,6 +12,7 @@
 
 use arc_core::stability::TheoremBounds;
 use nalgebra::{DMatrix, DVector};
+use serde::Serialize;
 
 use crate::simulation::SimulationResult;
 use crate::{Biped, BipedParams, NDOF, Side};
@@ -128,7 +129,7 @@ pub fn lyapunov_trace(
 }
 
 /// One step of the (45) check.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct Step45 {
     /// k.
     pub k: usize,
@@ -180,7 +181,7 @@ pub fn check_45(trace: &LyapunovTrace, bounds: &TheoremBounds) -> Vec<Step45> {
 }
 
 /// Continuous-phase inequality between consecutive samples of the same step.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct ContinuousCheck {
     /// Intervals checked.
     pub intervals: usize,
