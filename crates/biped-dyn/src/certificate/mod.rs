@@ -673,3 +673,86 @@ pub fn scan_gains(
     }
     Ok(out)
 }
+
+#[cfg(test)]
+mod serialized_form_tests {
+    use serde_json::{Value, json};
+
+    use super::*;
+
+    fn bounds(rate: ContinuousRate) -> TheoremBounds {
+        TheoremBounds {
+            rate,
+            lyapunov: LyapunovConstants {
+                k1: 1.0,
+                k2: 2.0,
+                k3: 3.0,
+            },
+            lambda_xi: 4.0,
+            kt1: 5.0,
+            kt2: 6.0,
+            kt3: 7.0,
+            eps: 8.0,
+            l_dx: 9.0,
+            b_parameter: 10.0,
+            dt_min: 0.5,
+            dt_max: 0.6,
+            delta_max: 0.9,
+            b_max: 11.0,
+            c5: true,
+            c6: true,
+            c6_margin: 0.1,
+            required_dt_min: 0.4,
+            ultimate_bound: 12.0,
+        }
+    }
+
+    #[test]
+    fn bounds_carry_their_rate_and_constants_flat() {
+        let paper = serde_json::to_value(bounds(ContinuousRate::Paper)).unwrap();
+        assert_eq!(paper["rate"], "paper");
+        assert_eq!(paper.get("mu"), None);
+        assert_eq!(
+            (paper["k1"].clone(), paper["k3"].clone()),
+            (json!(1.0), json!(3.0))
+        );
+        let composite = ContinuousRate::Composite {
+            mu: 0.25,
+            lambda_w: 0.5,
+        };
+        let c = serde_json::to_value(bounds(composite)).unwrap();
+        assert_eq!(
+            (c["rate"].clone(), c["mu"].clone()),
+            (json!("composite"), json!(0.25))
+        );
+        assert_eq!(c["ultimate_bound"], 12.0);
+    }
+
+    #[test]
+    fn mass_bounds_are_flat() {
+        let m = MassBounds {
+            k_m: 0.1,
+            k_big_m: 9.0,
+            sampling: RegionSampling::default(),
+            envelope: [0.01; NDOF],
+            reference_points: 3,
+            evaluations: 27,
+            trajectory_range: (0.2, 8.0),
+            reference_range: (0.3, 7.0),
+        };
+        let v = serde_json::to_value(&m).unwrap();
+        assert_eq!(v["k_M"], 9.0);
+        assert_eq!(v["stride"], RegionSampling::default().stride);
+        assert_eq!(v["trajectory_range"], json!([0.2, 8.0]));
+        assert!(matches!(&v["envelope"], Value::Array(a) if a.len() == NDOF));
+    }
+
+    #[test]
+    fn blocks_serialize_as_rows_and_pairs_as_named_keys() {
+        let m = DMatrix::from_row_slice(2, 2, &[1.0, 2.0, 3.0, 4.0]);
+        let rows = rows(&m, serde_json::value::Serializer).unwrap();
+        assert_eq!(rows, json!([[1.0, 2.0], [3.0, 4.0]]));
+        let keys = dt_keys(&(0.4, 0.7), serde_json::value::Serializer).unwrap();
+        assert_eq!(keys, json!({"dt_min": 0.4, "dt_max": 0.7}));
+    }
+}
