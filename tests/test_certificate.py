@@ -19,6 +19,7 @@ from arcbiped import (
     InvalidParameterError,
     ShapeError,
     SimulationError,
+    _native,
     certify,
     scan_gains,
 )
@@ -228,6 +229,12 @@ def test_invalid_setups_raise_the_right_errors() -> None:
         certify(options=CertificateOptions(segment_points=0))
     with pytest.raises(InvalidParameterError, match="omegas"):
         scan_gains(omegas=())
+    with pytest.raises(InvalidParameterError, match=r"k_xis\[1\]"):
+        scan_gains(k_xis=(40.0, 0.0))
+    with pytest.raises(InvalidParameterError, match=r"options\.coupling\[0\]"):
+        certify(options=CertificateOptions(coupling=(1.0,)))
+    with pytest.raises(InvalidParameterError, match="sigmas"):
+        _native.certify(arcbiped.paper_setup("arc").to_dict(), {"sigmas": [1.0]})
 
 
 def test_a_run_without_an_impact_is_a_simulation_error() -> None:
