@@ -19,6 +19,7 @@ __all__ = [
     "TypeMismatchError",
     "UrdfError",
     "__version__",
+    "certificate_schema",
     "certify",
     "check_batch",
     "check_vector",
@@ -280,6 +281,9 @@ def simulate_rapier(setup: dict[str, Any], dt: float = 1e-5) -> dict[str, Any]:
 
 def simulate_batch(setups: list[dict[str, Any]]) -> list[dict[str, Any]]:
     """Runs several simulations in parallel; returns the result dicts in order."""
+
+def certificate_schema() -> dict[str, Any]:
+    """The definitions of the certificate's report types (JSON schema), by Rust type name."""
 
 def certify(setup: dict[str, Any], options: dict[str, Any] | None = None) -> dict[str, Any]:
     """Simulates a setup (GIL released) and computes its Theorem 1 certificate (nested dict,

@@ -13,6 +13,10 @@ Non-finite numbers: a quantity that is undefined or infinite is None where the t
 ``float | None`` (the ultimate bound when (C6) fails, λmin(W) for the paper's bound, ω_c of a
 compensator that is not a double pole, …); :meth:`Certificate.to_json` writes None as null, so
 the JSON is strict and :meth:`Certificate.from_json` gives back an equal certificate.
+
+The records read the core's serialized report by their field types; their fields are checked
+against the Rust types' schema (``_native.certificate_schema()``) by
+``tests/test_certificate_types.py``.
 """
 
 from __future__ import annotations

@@ -10,7 +10,7 @@ use arc_core::stability::{SearchSpace, StabilityError};
 use biped_dyn::certificate::report::gain_scan_markdown;
 use biped_dyn::certificate::{
     Certificate, CertificateError, CertificateOptions, LyapunovTrace, analyze, certifiable,
-    certify_analysis, read_grid, scan_gains as core_scan, trace_of,
+    certify_analysis, read_grid, report_schema, scan_gains as core_scan, trace_of,
 };
 use biped_dyn::simulation::{KeyError, Setup, SetupError, SimulationResult};
 use numpy::{IntoPyArray, PyArray1};
@@ -21,7 +21,7 @@ use crate::errors::{
     ErrorKind, Panic, catch_panic, dynamics_kind, gait_kind, new_err, setup_err, setup_kind,
 };
 use crate::serialize::to_python;
-use crate::tree::{read_setup_py, to_value};
+use crate::tree::{read_setup_py, to_py, to_value};
 
 /// A key error of the options, grids or setup preconditions, as its Python exception.
 fn key_err(py: Python<'_>, e: KeyError) -> PyErr {
@@ -246,4 +246,11 @@ pub fn scan_gains<'py>(
         }
         Err(f) => Err(failure_err(py, &f)),
     }
+}
+
+/// The definitions of the certificate's report types (``biped_dyn::certificate::report_schema``:
+/// properties, required keys, the Rust doc comments), by Rust type name.
+#[pyfunction]
+pub fn certificate_schema(py: Python<'_>) -> PyResult<Bound<'_, PyAny>> {
+    to_py(py, &report_schema())
 }

@@ -89,6 +89,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(setup::paper_setup, m)?)?;
     m.add_function(wrap_pyfunction!(setup::normalize_setup, m)?)?;
     m.add_function(wrap_pyfunction!(setup::setup_schema, m)?)?;
+    m.add_function(wrap_pyfunction!(certificate::certificate_schema, m)?)?;
     m.add_function(wrap_pyfunction!(setup::controller_cases, m)?)?;
     m.add_function(wrap_pyfunction!(setup::outcome_kinds, m)?)?;
     m.add_function(wrap_pyfunction!(simulation::simulate, m)?)?;

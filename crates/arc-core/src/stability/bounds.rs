@@ -17,13 +17,14 @@
 //!   most b_max/(1 − δ_max).
 
 use nalgebra::DMatrix;
+use schemars::JsonSchema;
 use serde::Serialize;
 
 use super::hurwitz::symmetric_eigen_range;
 use super::lyapunov::LyapunovSolution;
 
 /// k1, k2, k3 of eq. (23).
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, JsonSchema)]
 pub struct LyapunovConstants {
     /// λmin(P_z).
     pub k1: f64,
@@ -101,7 +102,7 @@ impl JumpConstants {
 
 /// Which continuous-phase bound is used; serialized as `rate: "paper"` or
 /// `rate: "composite"` beside its data.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, JsonSchema)]
 #[serde(tag = "rate", rename_all = "lowercase")]
 pub enum ContinuousRate {
     /// As printed in the paper (k_t3 = min(k3, λ_ξ)); not established (erratum 8).
@@ -136,7 +137,7 @@ pub fn composite_rate(p: &DMatrix<f64>, q: &DMatrix<f64>, k_xi: &DMatrix<f64>, m
 
 /// Every derived quantity of Theorem 1; serialized flat (the rate's and k1, k2, k3 beside the
 /// rest).
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, JsonSchema)]
 pub struct TheoremBounds {
     /// The rate bound used.
     #[serde(flatten)]

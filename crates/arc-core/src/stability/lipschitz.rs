@@ -11,12 +11,13 @@ use std::fmt::Display;
 use std::ops::Range;
 
 use nalgebra::DMatrix;
+use schemars::JsonSchema;
 use serde::Serialize;
 
 use super::StabilityError;
 
 /// Spread statistics of a sampled quantity.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, JsonSchema)]
 pub struct Spread {
     /// Number of samples.
     pub n: usize,

@@ -23,6 +23,7 @@
 use arc_core::singular_values::singular_value_range;
 use arc_core::stability::{Spread, StabilityError, estimate_lipschitz};
 use nalgebra::{DMatrix, DVector};
+use schemars::JsonSchema;
 use serde::Serialize;
 
 use crate::gait::Bezier;
@@ -245,7 +246,7 @@ pub struct JumpJacobian {
 }
 
 /// The jump constants in one coordinate system, with their spread over the samples.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, JsonSchema)]
 pub struct JumpSpreads {
     /// L_T = ‖∂Δ_z′/∂T‖.
     pub l_t: Spread,

@@ -9,6 +9,7 @@
 
 use arc_core::stability::symmetric_eigen_range;
 use nalgebra::DMatrix;
+use schemars::JsonSchema;
 use serde::Serialize;
 
 use crate::simulation::SimulationResult;
@@ -17,7 +18,7 @@ use crate::{Biped, BipedParams, NDOF, Side};
 use super::CertificateError;
 
 /// How the walking region is sampled.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, JsonSchema)]
 pub struct RegionSampling {
     /// Use every `stride`-th recorded row as a reference point.
     pub stride: usize,
@@ -42,7 +43,7 @@ impl Default for RegionSampling {
 
 /// The bounds and how they were obtained. Serialized flat (the sampling's keys beside the
 /// bounds), k_M as `k_M`.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, JsonSchema)]
 pub struct MassBounds {
     /// k_m = min λmin(M) over the samples (kg·m²).
     pub k_m: f64,

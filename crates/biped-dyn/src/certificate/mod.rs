@@ -31,8 +31,8 @@ use arc_core::stability::{
     TheoremBounds, composite_rate, scaled_a, search_q_and_scaling, solve_lyapunov, theorem_bounds,
 };
 use nalgebra::DMatrix;
-use serde::Serialize;
-use serde::ser::{SerializeMap, Serializer};
+use schemars::JsonSchema;
+use serde::{Serialize, Serializer};
 use thiserror::Error;
 
 use crate::NDOF;
@@ -129,7 +129,7 @@ pub fn analyze(
 /// Serialized with the per-joint blocks as lists of rows, the reset-map spreads beside the
 /// rest, `steps` as `steps_45`; without the Lyapunov constants (in `bounds`) and the
 /// post-impact sequence (in the trace).
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, JsonSchema)]
 pub struct RateCertificate {
     /// "paper" or "composite".
     pub name: &'static str,
@@ -137,9 +137,11 @@ pub struct RateCertificate {
     pub sigma: f64,
     /// Q_z′ per-joint block (2 × 2).
     #[serde(serialize_with = "rows")]
+    #[schemars(with = "Vec<Vec<f64>>")]
     pub q_block: DMatrix<f64>,
     /// P_z′ per-joint block (2 × 2).
     #[serde(serialize_with = "rows")]
+    #[schemars(with = "Vec<Vec<f64>>")]
     pub p_block: DMatrix<f64>,
     /// Residual of the full 18 × 18 Lyapunov equation at this point.
     pub full_residual: f64,
@@ -173,32 +175,22 @@ pub struct RateCertificate {
     pub final_post_impact_mismatch: Option<f64>,
 }
 
+/// The definitions of the serialized report types by Rust name ([`Certificate`] and everything
+/// it holds, [`GainPoint`]): properties, required keys and the doc comments as descriptions.
+#[must_use]
+pub fn report_schema() -> serde_json::Value {
+    let mut g = schemars::SchemaGenerator::default();
+    g.subschema_for::<Certificate>();
+    g.subschema_for::<GainPoint>();
+    serde_json::Value::Object(g.take_definitions(true))
+}
+
 /// A matrix as a list of rows.
 fn rows<S: Serializer>(m: &DMatrix<f64>, s: S) -> Result<S::Ok, S::Error> {
     s.collect_seq(
         m.row_iter()
             .map(|r| r.iter().copied().collect::<Vec<f64>>()),
     )
-}
-
-/// A pair as two named keys.
-fn pair_keys<S: Serializer>(
-    pair: (f64, f64),
-    keys: [&'static str; 2],
-    s: S,
-) -> Result<S::Ok, S::Error> {
-    let mut m = s.serialize_map(Some(2))?;
-    m.serialize_entry(keys[0], &pair.0)?;
-    m.serialize_entry(keys[1], &pair.1)?;
-    m.end()
-}
-
-fn gains_keys<S: Serializer>(pair: &(f64, f64), s: S) -> Result<S::Ok, S::Error> {
-    pair_keys(*pair, ["omega_c", "k_xi"], s)
-}
-
-fn dt_keys<S: Serializer>(pair: &(f64, f64), s: S) -> Result<S::Ok, S::Error> {
-    pair_keys(*pair, ["dt_min", "dt_max"], s)
 }
 
 impl RateCertificate {
@@ -209,10 +201,9 @@ impl RateCertificate {
     }
 }
 
-/// Everything of Section IV for one setup and run. Serialized with ω_c, k_ξ and ΔT_min,
-/// ΔT_max as named keys (`omega_c`, `k_xi`, `dt_min`, `dt_max`) and the paper-coordinate
-/// bounds as `paper_coordinates` (their k1, k2, k3 included).
-#[derive(Clone, Debug, PartialEq, Serialize)]
+/// Everything of Section IV for one setup and run. Serialized with the paper-coordinate bounds
+/// as `paper_coordinates` (their k1, k2, k3 included).
+#[derive(Clone, Debug, PartialEq, Serialize, JsonSchema)]
 pub struct Certificate {
     /// How the run ended.
     pub outcome: String,
@@ -220,9 +211,10 @@ pub struct Certificate {
     pub steps: usize,
     /// Integrator of the run.
     pub integrator: String,
-    /// Compensator frequency ω_c if B_c = ω² I, D_c = 2ω I (else NaN), and λmin(K_ξ).
-    #[serde(flatten, serialize_with = "gains_keys")]
-    pub gains_summary: (f64, f64),
+    /// Compensator frequency ω_c if B_c = ω² I, D_c = 2ω I (else NaN).
+    pub omega_c: f64,
+    /// λmin(K_ξ).
+    pub k_xi: f64,
     /// (C5): A_z Hurwitz.
     pub c5: bool,
     /// k1, k2, k3 in the paper's coordinates with Q_z = I (docs/model.md §6.2).
@@ -245,9 +237,10 @@ pub struct Certificate {
     pub beta_errors: Vec<f64>,
     /// Step durations (s).
     pub durations: Vec<f64>,
-    /// ΔT_min, ΔT_max used (s).
-    #[serde(flatten, serialize_with = "dt_keys")]
-    pub dt: (f64, f64),
+    /// ΔT_min used (s).
+    pub dt_min: f64,
+    /// ΔT_max used (s).
+    pub dt_max: f64,
     /// Plan-side duration limits (s).
     pub plan_duration_limits: (f64, f64),
     /// ε_max = (1 + ε2)φ.
@@ -582,7 +575,8 @@ pub fn certify_analysis(
         outcome: result.outcome.name().to_string(),
         steps: result.steps.len(),
         integrator: result.integrator.clone(),
-        gains_summary: (omega, k_xi),
+        omega_c: omega,
+        k_xi,
         c5,
         paper_coordinates: k_paper,
         paper_coordinates_bounds,
@@ -598,7 +592,8 @@ pub fn certify_analysis(
             .fold(0.0, f64::max),
         beta_errors: analysis.jacobian.beta_errors.clone(),
         durations: analysis.durations.clone(),
-        dt: (analysis.dt_min, analysis.dt_max),
+        dt_min: analysis.dt_min,
+        dt_max: analysis.dt_max,
         plan_duration_limits: analysis.plan_duration_limits,
         eps_max: plant.eps_max,
         beta_m,
@@ -621,7 +616,7 @@ pub fn gains_with(base: &ArcGains, omega: f64, k_xi: f64) -> ArcGains {
 }
 
 /// One point of a gain scan.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, JsonSchema)]
 pub struct GainPoint {
     /// ω_c.
     pub omega: f64,
@@ -748,11 +743,9 @@ mod serialized_form_tests {
     }
 
     #[test]
-    fn blocks_serialize_as_rows_and_pairs_as_named_keys() {
+    fn blocks_serialize_as_rows() {
         let m = DMatrix::from_row_slice(2, 2, &[1.0, 2.0, 3.0, 4.0]);
         let rows = rows(&m, serde_json::value::Serializer).unwrap();
         assert_eq!(rows, json!([[1.0, 2.0], [3.0, 4.0]]));
-        let keys = dt_keys(&(0.4, 0.7), serde_json::value::Serializer).unwrap();
-        assert_eq!(keys, json!({"dt_min": 0.4, "dt_max": 0.7}));
     }
 }

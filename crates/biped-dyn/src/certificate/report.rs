@@ -217,7 +217,7 @@ impl Certificate {
         let _ = writeln!(
             o,
             "Run: {} after {} steps, {}. Gains: ω_c = {}, λmin(K_ξ) = {}.",
-            self.outcome, self.steps, self.integrator, self.gains_summary.0, self.gains_summary.1
+            self.outcome, self.steps, self.integrator, self.omega_c, self.k_xi
         );
         let _ = writeln!(
             o,
@@ -278,7 +278,7 @@ impl Certificate {
         let _ = writeln!(
             o,
             "| ΔT_min, ΔT_max used | {:.4}, {:.4} s (plan limits {:.3}, {:.3} s) |",
-            self.dt.0, self.dt.1, self.plan_duration_limits.0, self.plan_duration_limits.1
+            self.dt_min, self.dt_max, self.plan_duration_limits.0, self.plan_duration_limits.1
         );
         let _ = writeln!(
             o,
@@ -304,8 +304,8 @@ impl Certificate {
             self.outcome,
             self.steps,
             self.integrator,
-            num(self.gains_summary.0),
-            num(self.gains_summary.1),
+            num(self.omega_c),
+            num(self.k_xi),
             self.c5,
             num(self.paper_coordinates.k1),
             num(self.paper_coordinates.k2),
@@ -327,8 +327,8 @@ impl Certificate {
             num(self.nominal_residual_max),
             list(self.beta_errors.iter().copied()),
             list(self.durations.iter().copied()),
-            num(self.dt.0),
-            num(self.dt.1),
+            num(self.dt_min),
+            num(self.dt_max),
             num(self.eps_max),
             num(self.beta_m),
             self.holds_as_printed(),

@@ -12,6 +12,7 @@
 
 use arc_core::stability::TheoremBounds;
 use nalgebra::{DMatrix, DVector};
+use schemars::JsonSchema;
 use serde::Serialize;
 
 use crate::simulation::SimulationResult;
@@ -129,7 +130,7 @@ pub fn lyapunov_trace(
 }
 
 /// One step of the (45) check.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, JsonSchema)]
 pub struct Step45 {
     /// k.
     pub k: usize,
@@ -181,7 +182,7 @@ pub fn check_45(trace: &LyapunovTrace, bounds: &TheoremBounds) -> Vec<Step45> {
 }
 
 /// Continuous-phase inequality between consecutive samples of the same step.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, JsonSchema)]
 pub struct ContinuousCheck {
     /// Intervals checked.
     pub intervals: usize,
