@@ -37,13 +37,13 @@ pub use task_space::{NominalGaitSpec, NominalTaskGait, TaskPose, TaskRate};
 
 use crate::{NDOF, NPARAMS, Side};
 
-/// The planner impact map Δ as the planner sees it (docs/model.md §2.2 steps 3–5): position relabeling Δ_q
-/// and the velocity map Δ_q̇ (rigid impact followed by relabeling), both for an impact that ends
-/// a step whose stance leg is `side`. The returned state is in the coordinates of the *new*
-/// stance side (`side.other()`).
+/// The planner impact map Δ (docs/model.md §2.2 steps 3–5): position relabeling Δ_q and the
+/// velocity map Δ_q̇ (rigid impact followed by relabeling), both for an impact that ends a step
+/// whose stance leg is `side`. The returned state is in the coordinates of the *new* stance
+/// side (`side.other()`).
 ///
-/// `simulation::EstimatedImpactMap` implements this with the real `impact_map` / `relabel_positions`; tests use
-/// stand-ins. Implementations must be mirror-consistent for the left and right plans to stay
+/// `simulation::EstimatedImpactMap` implements this with the real `impact_map` /
+/// `relabel_positions`; tests use stand-ins. Implementations must be mirror-consistent for the left and right plans to stay
 /// exact mirror images: Δ(Right, D q, D q̇) = D Δ(Left, q, q̇).
 pub trait PlannerImpactMap {
     /// The implementation's error (boxed into [`GaitError::PlannerImpactMap`] by the planner).
