@@ -91,8 +91,14 @@ def run_compare(out: str | os.PathLike[str], config: CompareConfig | None = None
 
 
 def _gain(value: Any) -> str:
-    """A scalar gain s as "s I", a full matrix as "(matrix)"."""
-    return rf"{value:g}\,I" if isinstance(value, (int, float)) else r"\mathrm{(matrix)}"
+    """A gain equal to s·I (given as the number s or as the matrix) as "s I", any other
+    matrix as "(matrix)"."""
+    if isinstance(value, (int, float)):
+        return rf"{value:g}\,I"
+    m = np.asarray(value, dtype=float)
+    if m.ndim == 2 and m.shape[0] == m.shape[1] and np.array_equal(m, m[0, 0] * np.eye(len(m))):
+        return rf"{m[0, 0]:g}\,I"
+    return r"\mathrm{(matrix)}"
 
 
 def gains_label(setup: SimulationSetup) -> str:
