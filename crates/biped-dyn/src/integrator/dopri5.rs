@@ -73,6 +73,40 @@ pub enum Atol {
     PerComponent(Vec<f64>),
 }
 
+impl Atol {
+    /// Checks that every value is finite and ≥ 0 and that a per-component tolerance has
+    /// length `n` (the check every method's options share).
+    ///
+    /// # Errors
+    /// [`ConfigError::InvalidOption`] naming `atol`, or a length mismatch.
+    pub fn validate(&self, n: usize) -> Result<(), ConfigError> {
+        let bad = |value: f64| ConfigError::InvalidOption {
+            name: "atol",
+            value,
+        };
+        match self {
+            Atol::Scalar(a) => {
+                if !(a.is_finite() && *a >= 0.0) {
+                    return Err(bad(*a));
+                }
+            }
+            Atol::PerComponent(v) => {
+                if v.len() != n {
+                    return Err(ConfigError::DimensionMismatch(DimensionMismatch {
+                        what: "atol",
+                        expected: n,
+                        got: v.len(),
+                    }));
+                }
+                if let Some(a) = v.iter().find(|a| !(a.is_finite() && **a >= 0.0)) {
+                    return Err(bad(*a));
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
 /// Settings of [`Dopri5`]. `Default` gives rtol = 1e-8, atol = 1e-10 and Hairer's controller
 /// constants.
 #[derive(Debug, Clone, PartialEq)]
@@ -133,25 +167,7 @@ impl Dopri5Options {
         if !(self.rtol.is_finite() && self.rtol >= 1e-14) {
             return bad("rtol", self.rtol);
         }
-        match &self.atol {
-            Atol::Scalar(a) => {
-                if !(a.is_finite() && *a >= 0.0) {
-                    return bad("atol", *a);
-                }
-            }
-            Atol::PerComponent(v) => {
-                if v.len() != n {
-                    return Err(ConfigError::DimensionMismatch(DimensionMismatch {
-                        what: "atol",
-                        expected: n,
-                        got: v.len(),
-                    }));
-                }
-                if let Some(a) = v.iter().find(|a| !(a.is_finite() && **a >= 0.0)) {
-                    return bad("atol", *a);
-                }
-            }
-        }
+        self.atol.validate(n)?;
         if self.h_max.is_nan() || self.h_max <= 0.0 {
             return bad("h_max", self.h_max);
         }

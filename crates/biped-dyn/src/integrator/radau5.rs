@@ -160,25 +160,7 @@ impl Radau5Options {
         if !(self.rtol >= 1e-14 && self.rtol < 1.0) {
             return bad("rtol", self.rtol);
         }
-        match &self.atol {
-            Atol::Scalar(a) => {
-                if !(a.is_finite() && *a >= 0.0) {
-                    return bad("atol", *a);
-                }
-            }
-            Atol::PerComponent(v) => {
-                if v.len() != n {
-                    return Err(ConfigError::DimensionMismatch(DimensionMismatch {
-                        what: "atol",
-                        expected: n,
-                        got: v.len(),
-                    }));
-                }
-                if let Some(a) = v.iter().find(|a| !(a.is_finite() && **a >= 0.0)) {
-                    return bad("atol", *a);
-                }
-            }
-        }
+        self.atol.validate(n)?;
         if self.h_max.is_nan() || self.h_max <= 0.0 {
             return bad("h_max", self.h_max);
         }
