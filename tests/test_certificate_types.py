@@ -1,58 +1,78 @@
-"""The certificate's Python records against the Rust report types they read
-(``_native.certificate_schema()``, generated from the Rust types): every record field is a
-property of its Rust type, and every property the Rust type requires is a record field, so a
-renamed, added or removed field on either side fails here."""
+"""The certificate's Python records are generated from the Rust report types
+(``arcbiped/certificate_types.py`` from ``_native.certificate_schema()``): a Rust field added,
+renamed or removed without regenerating the file fails here, and so does a record that no
+longer reads what the native side writes."""
 
 from __future__ import annotations
 
 import dataclasses
-from typing import Any
+import math
+import typing
+from typing import Literal
 
 import pytest
 
-from arcbiped import _native
-from arcbiped.certificate import (
-    Certificate,
-    ContinuousCheck,
-    GainPoint,
-    MassBounds,
-    RateCertificate,
-    Spread,
-    Step45,
-    TheoremBounds,
-)
-
-#: Python record → the Rust type it reads.
-RECORDS: dict[type, str] = {
-    Certificate: "Certificate",
-    RateCertificate: "RateCertificate",
-    TheoremBounds: "TheoremBounds",
-    MassBounds: "MassBounds",
-    Spread: "Spread",
-    Step45: "Step45",
-    ContinuousCheck: "ContinuousCheck",
-    GainPoint: "GainPoint",
-}
-
-#: Fields the bindings add beside the serialized report: the Markdown and JSON text of the
-#: report, and each bound's V_t trace (numpy arrays).
-ADDED_BY_BINDINGS = {"markdown", "report", "trace"}
+from arcbiped import _codegen_records, _native
+from arcbiped.certificate_types import GainPoint, Step45, TheoremBounds
 
 
-def _keys(schema: dict[str, Any]) -> tuple[set[str], set[str]]:
-    """(every property, the required ones) of a definition, flattened enums' variants
-    included."""
-    properties = set(schema.get("properties", {}))
-    for key in ("allOf", "oneOf", "anyOf"):
-        for variant in schema.get(key, []):
-            properties |= set(variant.get("properties", {}))
-    return properties, set(schema.get("required", []))
+def test_certificate_types_is_generated_from_the_current_schema() -> None:
+    assert _codegen_records.TARGET.read_text() == _codegen_records.generate(), (
+        "arcbiped/certificate_types.py is stale: run python -m arcbiped._codegen"
+    )
 
 
-@pytest.mark.parametrize("record", list(RECORDS), ids=lambda r: r.__name__)
-def test_record_fields_match_the_rust_type(record: type) -> None:
-    definitions = _native.certificate_schema()
-    properties, required = _keys(definitions[RECORDS[record]])
-    fields = {f.name for f in dataclasses.fields(record)} - ADDED_BY_BINDINGS
-    assert fields <= properties, f"not in Rust {RECORDS[record]}: {fields - properties}"
-    assert required <= fields, f"not in {record.__name__}: {required - fields}"
+@pytest.mark.parametrize("name", sorted(_native.certificate_schema()))
+def test_every_required_rust_property_is_a_record_field(name: str) -> None:
+    import arcbiped.certificate_types as records
+
+    schema = _native.certificate_schema()[name]
+    fields = {f.name for f in dataclasses.fields(getattr(records, name))}
+    assert set(schema.get("required", [])) <= fields
+
+
+def test_undefined_numbers_read_as_none_and_plain_nulls_as_nan() -> None:
+    step = Step45.from_dict(
+        {
+            "k": 1,
+            "dt": 0.4,
+            "v_k": 1.0,
+            "v_next": None,
+            "delta": 0.5,
+            "b": 0.1,
+            "rhs": 0.6,
+            "holds": True,
+            "v_pre": math.nan,
+            "v_pre_bound": 0.7,
+        }
+    )
+    assert step.v_pre is None
+    assert math.isnan(step.v_next)
+    assert step.to_dict()["v_next"] is None
+
+
+def test_a_tagged_union_is_flattened_into_its_tag_and_optional_variant_fields() -> None:
+    hints = typing.get_type_hints(TheoremBounds)
+    assert hints["rate"] == Literal["paper", "composite"]
+    assert hints["mu"] == float | None
+    assert hints["ultimate_bound"] == float | None
+
+
+def test_derived_properties_come_from_the_hand_written_methods() -> None:
+    point = GainPoint.from_dict(
+        dict.fromkeys(
+            (
+                "omega",
+                "k_xi",
+                "paper_margin",
+                "paper_sigma",
+                "paper_delta",
+                "composite_margin",
+                "composite_sigma",
+                "composite_delta",
+            ),
+            1.0,
+        )
+    )
+    assert point.passes
+    assert not dataclasses.replace(point, paper_margin=-1.0).passes

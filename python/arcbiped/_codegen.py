@@ -1,10 +1,12 @@
-"""Generates ``arcbiped/setup_types.py``, the typed Python view of a setup, from the native
-JSON schema (``_native.setup_schema()``, itself generated from the Rust setup types and their
-doc comments). Defaults are not copied: the generated classes read them from
-``_native.paper_setup("arc")`` at import.
+"""Generates the package's typed views of Rust types from their native JSON schemas:
+``arcbiped/setup_types.py`` from ``_native.setup_schema()`` (the Rust setup types and their doc
+comments) and ``arcbiped/certificate_types.py`` from ``_native.certificate_schema()`` (the
+Theorem 1 report, :mod:`arcbiped._codegen_records`). Setup defaults are not copied: the
+generated classes read them from ``_native.paper_setup("arc")`` at import.
 
-Run ``python -m arcbiped._codegen`` after changing a Rust setup type (``--check`` exits 1 when
-the committed file is stale; ``tests/test_setup_types.py`` runs the check).
+Run ``python -m arcbiped._codegen`` after changing a Rust setup or report type (``--check``
+exits 1 when a committed file is stale; ``tests/test_setup_types.py`` and
+``tests/test_certificate_types.py`` run the check).
 """
 
 from __future__ import annotations
@@ -14,7 +16,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from arcbiped import _native
+from arcbiped import _codegen_records, _native
 
 #: Python names of the schema's definitions where they differ (the names the package has used).
 CLASS_NAMES = {
@@ -44,7 +46,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Any, ClassVar, Literal, TypeAlias
 
-from arcbiped import _native
+from arcbiped import _codegen_records, _native
 from arcbiped._tree import from_tree
 
 #: A square matrix as nested tuples (row-major).
@@ -250,18 +252,21 @@ def generate() -> str:
 
 
 def main(argv: list[str] | None = None) -> int:
-    """Writes (or with ``--check`` compares) ``setup_types.py``."""
+    """Writes (or with ``--check`` compares) ``setup_types.py`` and ``certificate_types.py``."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--check", action="store_true", help="exit 1 if the file is stale")
+    parser.add_argument("--check", action="store_true", help="exit 1 if a file is stale")
     args = parser.parse_args(argv)
-    text = generate()
-    if args.check:
-        stale = not TARGET.exists() or TARGET.read_text() != text
-        if stale:
-            print(f"{TARGET} is stale: run python -m arcbiped._codegen", file=sys.stderr)
-        return 1 if stale else 0
-    TARGET.write_text(text)
-    return 0
+    stale = False
+    for target, text in (
+        (TARGET, generate()),
+        (_codegen_records.TARGET, _codegen_records.generate()),
+    ):
+        if not args.check:
+            target.write_text(text)
+        elif not target.exists() or target.read_text() != text:
+            print(f"{target} is stale: run python -m arcbiped._codegen", file=sys.stderr)
+            stale = True
+    return 1 if stale else 0
 
 
 if __name__ == "__main__":

@@ -10,6 +10,8 @@
 //! q̈_r = 0.4 − 20 − 2 = −21.6, ξ = 0.1 + 4.01 = 4.11, Y = [−21.6, sin 0.5],
 //! f0 = −1.955, ‖Y‖_F = √(21.6² + sin² 0.5) = 21.60531992003511.
 
+mod common;
+
 use arc_core::control::{
     AdaptiveControl, AdaptiveRobustControl, ArcGains, ControlError, Controller, IoPd,
     ReferenceSample, RobustControl, RobustRegion, TorqueSaturation,
@@ -70,7 +72,13 @@ fn reference() -> ReferenceSample<'static> {
 /// Paper scalar gains for n = 1 with the box β_min = [0.5, 0.5], β_max = [4, 6] and
 /// β̂(0) = [2, 3]. β_M = ‖[3.51, 5.51]‖ = 6.533008495325871.
 fn gains() -> ArcGains {
-    ArcGains::paper_uniform(1, &[0.5, 0.5], &[4.0, 6.0], &[2.0, 3.0])
+    ArcGains::from_scalars(
+        1,
+        &common::PAPER_SIZED_GAINS,
+        &[0.5, 0.5],
+        &[4.0, 6.0],
+        &[2.0, 3.0],
+    )
 }
 
 const Y_NORM: f64 = 21.605_319_920_035_11;
@@ -213,7 +221,13 @@ fn wrong_sizes_and_values_are_errors_not_panics() {
         ControlError::Dynamics(DynamicsError::NonFinite { what: "q", .. })
     ));
     // Gains of the wrong size for the model.
-    let g = ArcGains::paper_uniform(9, &[0.5, 0.5], &[4.0, 6.0], &[2.0, 3.0]);
+    let g = ArcGains::from_scalars(
+        9,
+        &common::PAPER_SIZED_GAINS,
+        &[0.5, 0.5],
+        &[4.0, 6.0],
+        &[2.0, 3.0],
+    );
     let err = AdaptiveRobustControl::new(Pendulum, &g).unwrap_err();
     assert!(matches!(err, ControlError::InvalidGain { .. }), "{err}");
     // A non-PD K_ξ is rejected by every law that uses it.

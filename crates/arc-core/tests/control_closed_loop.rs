@@ -13,6 +13,8 @@
 //! state, so V(t) + D(t) = V(0) is an identity of the exact flow and holds to integration
 //! error only.
 
+mod common;
+
 use arc_core::control::{
     AdaptiveControl, AdaptiveRobustControl, ArcGains, ControlError, Controller, ReferenceSample,
     RobustRegion,
@@ -275,7 +277,7 @@ const GAMMA: f64 = 40.0;
 
 /// Paper scalar gains (docs/model.md §4.2) for n = 2 with the test box, Γ = γ I.
 fn gains(gamma: f64) -> ArcGains {
-    let mut g = ArcGains::paper_uniform(2, &BETA_MIN, &BETA_MAX, &BETA0);
+    let mut g = ArcGains::from_scalars(2, &common::PAPER_SIZED_GAINS, &BETA_MIN, &BETA_MAX, &BETA0);
     g.gamma = DMatrix::identity(2, 2) * gamma;
     g
 }
@@ -291,7 +293,13 @@ const ARC_BETA_MAX: [f64; 2] = [2.0, 1.5];
 /// (h_s reaches ≈ 2500 during the transient) and RK4 at dt = 1e-5 s produces numerical
 /// chattering (ξ jumps across the layer between stages, V + D drifts by 25 % of V0).
 fn arc_gains(gamma: f64) -> ArcGains {
-    let mut g = ArcGains::paper_uniform(2, &ARC_BETA_MIN, &ARC_BETA_MAX, &BETA0);
+    let mut g = ArcGains::from_scalars(
+        2,
+        &common::PAPER_SIZED_GAINS,
+        &ARC_BETA_MIN,
+        &ARC_BETA_MAX,
+        &BETA0,
+    );
     g.gamma = DMatrix::identity(2, 2) * gamma;
     g.phi = 300.0;
     g.h_f = 5.0;

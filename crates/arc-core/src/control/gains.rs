@@ -1,9 +1,9 @@
 //! The gains of the ARC law (docs/model.md §4.1) and their validation. The paper's values for the
 //! biped (Section V, docs/model.md §4.2) are not defined here: arc-core knows no robot; they are
-//! biped-dyn's `paper` module. [`ArcGains::paper_uniform`] gives the paper's scalar gains for
-//! any n with a caller-supplied parameter box.
+//! biped-dyn's `paper` module. [`ArcGains::from_scalars`] builds the gains for any n from
+//! [`ScalarGains`] (each matrix gain a multiple of I) and a caller-supplied parameter box.
 //!
-//! | field | size | meaning | paper's scalar value |
+//! | field | size | meaning | the paper's scalar value (for reference) |
 //! |---|---|---|---|
 //! | `a_c`, `b_c`, `c_c`, `d_c` | n × n | compensator ẋ_c = A_c x_c + B_c e, y_c = C_c x_c + D_c e | 0, 100 I, I, 20 I |
 //! | `k_xi` | n × n | K_ξ, linear feedback −K_ξ ξ | 40 I |
@@ -89,30 +89,66 @@ pub struct ArcGains {
     pub beta_hat0: DVector<f64>,
 }
 
+/// ARC gains with every matrix gain a scalar multiple of I (the form the paper gives): the
+/// fields of [`ArcGains`] of the same names, without the parameter box and initial estimate.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ScalarGains {
+    /// A_c = a_c I.
+    pub a_c: f64,
+    /// B_c = b_c I.
+    pub b_c: f64,
+    /// C_c = c_c I.
+    pub c_c: f64,
+    /// D_c = d_c I.
+    pub d_c: f64,
+    /// K_ξ = k_xi I.
+    pub k_xi: f64,
+    /// K_s = k_s I.
+    pub k_s: f64,
+    /// φ of eq. (12).
+    pub phi: f64,
+    /// ε1 of eq. (12).
+    pub eps1: f64,
+    /// ε2 of eq. (12).
+    pub eps2: f64,
+    /// Γ = gamma I_p.
+    pub gamma: f64,
+    /// ε_β in every entry.
+    pub eps_beta: f64,
+    /// h_f, the assumed bound on ‖f̃‖.
+    pub h_f: f64,
+}
+
 impl ArcGains {
-    /// The paper's scalar gains (docs/model.md §4.2) for any n, with a user parameter box and
-    /// initial estimate (slices of length p): A_c = 0, B_c = 100 I, C_c = I, D_c = 20 I,
-    /// K_ξ = 40 I, K_s = 20 I, φ = 30, ε1 = 1, ε2 = 0.5, Γ = 40 I_p, ε_β = 0.01 each, h_f = 30.
-    /// Not validated here (call [`Self::validate`] or build a controller).
+    /// The gains for n joints with every matrix gain a multiple of I (`scalars`), the
+    /// parameter box and initial estimate given as slices of length p (Γ is `gamma` I_p, ε_β
+    /// is `eps_beta` in every entry). Not validated here (call [`Self::validate`] or build a
+    /// controller).
     #[must_use]
-    pub fn paper_uniform(n: usize, beta_min: &[f64], beta_max: &[f64], beta_hat0: &[f64]) -> Self {
+    pub fn from_scalars(
+        n: usize,
+        scalars: &ScalarGains,
+        beta_min: &[f64],
+        beta_max: &[f64],
+        beta_hat0: &[f64],
+    ) -> Self {
         let p = beta_min.len();
         let eye = |k: usize, s: f64| DMatrix::identity(k, k) * s;
         Self {
-            a_c: DMatrix::zeros(n, n),
-            b_c: eye(n, 100.0),
-            c_c: eye(n, 1.0),
-            d_c: eye(n, 20.0),
-            k_xi: eye(n, 40.0),
-            k_s: eye(n, 20.0),
-            phi: 30.0,
-            eps1: 1.0,
-            eps2: 0.5,
-            gamma: eye(p, 40.0),
+            a_c: eye(n, scalars.a_c),
+            b_c: eye(n, scalars.b_c),
+            c_c: eye(n, scalars.c_c),
+            d_c: eye(n, scalars.d_c),
+            k_xi: eye(n, scalars.k_xi),
+            k_s: eye(n, scalars.k_s),
+            phi: scalars.phi,
+            eps1: scalars.eps1,
+            eps2: scalars.eps2,
+            gamma: eye(p, scalars.gamma),
             beta_min: DVector::from_column_slice(beta_min),
             beta_max: DVector::from_column_slice(beta_max),
-            eps_beta: DVector::from_element(p, 0.01),
-            h_f: 30.0,
+            eps_beta: DVector::from_element(p, scalars.eps_beta),
+            h_f: scalars.h_f,
             beta_hat0: DVector::from_column_slice(beta_hat0),
         }
     }
@@ -250,12 +286,28 @@ mod tests {
     use super::*;
 
     /// The paper's scalar gains, n = 9, with a box β ∈ [−1, 3]³ around β̂(0) = 1.
+    /// Valid scalar gains (compensator poles −5, −5).
+    const SCALARS: ScalarGains = ScalarGains {
+        a_c: 0.0,
+        b_c: 25.0,
+        c_c: 1.0,
+        d_c: 10.0,
+        k_xi: 10.0,
+        k_s: 5.0,
+        phi: 2.0,
+        eps1: 1.0,
+        eps2: 0.5,
+        gamma: 4.0,
+        eps_beta: 0.01,
+        h_f: 1.0,
+    };
+
     fn sample() -> ArcGains {
-        ArcGains::paper_uniform(9, &[-1.0; 3], &[3.0; 3], &[1.0; 3])
+        ArcGains::from_scalars(9, &SCALARS, &[-1.0; 3], &[3.0; 3], &[1.0; 3])
     }
 
     #[test]
-    fn paper_uniform_gains_validate() {
+    fn scalar_gains_validate() {
         let g = sample();
         assert_eq!((g.ndof(), g.nparams()), (9, 3));
         g.validate().unwrap();

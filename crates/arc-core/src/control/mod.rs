@@ -46,7 +46,7 @@ pub use baselines::{AdaptiveControl, IoPd, RobustControl};
 pub use compensator::Compensator;
 pub use controller::{Controller, ReferenceSample};
 pub use error::ControlError;
-pub use gains::ArcGains;
+pub use gains::{ArcGains, ScalarGains};
 pub use projection::{SmoothProjection, smooth_project, smooth_project_derivative};
 pub use robust_term::{RobustEvaluation, RobustRegion, RobustTerm};
 pub use saturation::TorqueSaturation;

@@ -173,9 +173,12 @@ pub struct TheoremBounds {
     pub c6: bool,
     /// (C6) margin k_t3 − ln(k_t2 L_Δx/k_t1)/ΔT_min (s⁻¹); > 0 ⇔ (C6).
     pub c6_margin: f64,
-    /// ln(k_t2 L_Δx/k_t1)/k_t3: the smallest ΔT_min for which (C6) would hold (s).
+    /// ln(k_t2 L_Δx/k_t1)/k_t3: the smallest ΔT_min for which (C6) would hold (s; not finite
+    /// when k_t3 ≤ 0, null in the serialized report).
+    #[schemars(with = "Option<f64>")]
     pub required_dt_min: f64,
-    /// b_max/(1 − δ_max) (∞ when (C6) fails).
+    /// b_max/(1 − δ_max) (∞ when (C6) fails, null in the serialized report).
+    #[schemars(with = "Option<f64>")]
     pub ultimate_bound: f64,
 }
 

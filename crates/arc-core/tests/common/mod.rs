@@ -5,11 +5,30 @@
     reason = "each test file uses a different subset of the helpers"
 )]
 
+use arc_core::control::ScalarGains;
 use arc_core::spatial::{Inertia, Transform};
 use arc_core::{Joint, JointAxis, Model, ModelBuilder};
 use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
+
+/// Scalar ARC gains of the paper's size (docs/model.md §4.2: A_c = 0, B_c = 100 I, C_c = I,
+/// D_c = 20 I, K_ξ = 40 I, K_s = 20 I, φ = 30, ε1 = 1, ε2 = 0.5, Γ = 40 I, ε_β = 0.01, h_f = 30),
+/// for the control tests' small robots.
+pub(crate) const PAPER_SIZED_GAINS: ScalarGains = ScalarGains {
+    a_c: 0.0,
+    b_c: 100.0,
+    c_c: 1.0,
+    d_c: 20.0,
+    k_xi: 40.0,
+    k_s: 20.0,
+    phi: 30.0,
+    eps1: 1.0,
+    eps2: 0.5,
+    gamma: 40.0,
+    eps_beta: 0.01,
+    h_f: 30.0,
+};
 
 /// A seeded generator, so every failure is reproducible from the printed seed.
 pub(crate) fn rng(seed: u64) -> ChaCha8Rng {

@@ -151,7 +151,8 @@ pub struct RateCertificate {
     /// L_T, L_x, L_β, k_T with spreads (in these coordinates).
     #[serde(flatten)]
     pub jump: JumpSpreads,
-    /// λmin(W_μ) (composite only; NaN for the paper's bound).
+    /// λmin(W_μ) (composite only; NaN for the paper's bound, null in the serialized report).
+    #[schemars(with = "Option<f64>")]
     pub lambda_w: f64,
     /// All constants and conditions.
     pub bounds: TheoremBounds,
@@ -211,7 +212,9 @@ pub struct Certificate {
     pub steps: usize,
     /// Integrator of the run.
     pub integrator: String,
-    /// Compensator frequency ω_c if B_c = ω² I, D_c = 2ω I (else NaN).
+    /// Compensator frequency ω_c if B_c = ω² I, D_c = 2ω I (else NaN, null in the serialized
+    /// report).
+    #[schemars(with = "Option<f64>")]
     pub omega_c: f64,
     /// λmin(K_ξ).
     pub k_xi: f64,

@@ -148,7 +148,8 @@ pub struct Step45 {
     pub rhs: f64,
     /// V(k+1)⁺ ≤ rhs.
     pub holds: bool,
-    /// V(T_{k+1}⁻) (before the jump).
+    /// V(T_{k+1}⁻) (before the jump; NaN if not recorded, null in the serialized report).
+    #[schemars(with = "Option<f64>")]
     pub v_pre: f64,
     /// The continuous-phase prediction e^{−k_t3ΔT}V(k)⁺ + (ε/k_t3)(1 − e^{−k_t3ΔT}) of V(T_{k+1}⁻).
     pub v_pre_bound: f64,
@@ -190,7 +191,9 @@ pub struct ContinuousCheck {
     pub violations: usize,
     /// Largest violation V(t+h) − bound.
     pub worst_excess: f64,
-    /// Time of the largest violation (s).
+    /// Time of the largest violation (s; NaN without violations, null in the serialized
+    /// report).
+    #[schemars(with = "Option<f64>")]
     pub worst_time: f64,
 }
 

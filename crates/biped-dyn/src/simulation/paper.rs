@@ -5,7 +5,7 @@
 //! simulation [`SimulationConfig::default`]: 3 steps from 0.2 rad / 0.3 rad/s at s0 = 0.15,
 //! DOPRI5 rtol 1e-8 / atol 1e-10).
 
-use arc_core::control::ArcGains;
+use arc_core::control::{ArcGains, ScalarGains};
 
 use super::config::SimulationConfig;
 use super::setup::{ControllerCase, ControllerSpec, GaitSetup, Setup, UnmodeledSpec};
@@ -22,11 +22,28 @@ const BETA_HAT0: [f64; 3] = [2.7, 2.1, 10.8];
 /// boundary layer (docs/model.md §4.4).
 const ADAPTIVE_K_XI: f64 = 60.0;
 
-/// The paper's ARC gains for the biped, n = 9, p = 3: the scalar gains of
-/// [`ArcGains::paper_uniform`] with the box and β̂(0) above.
+/// The paper's scalar gains (docs/model.md §4.2): A_c = 0, B_c = 100 I, C_c = I, D_c = 20 I,
+/// K_ξ = 40 I, K_s = 20 I, φ = 30, ε1 = 1, ε2 = 0.5, Γ = 40 I, ε_β = 0.01, h_f = 30.
+pub const PAPER_SCALAR_GAINS: ScalarGains = ScalarGains {
+    a_c: 0.0,
+    b_c: 100.0,
+    c_c: 1.0,
+    d_c: 20.0,
+    k_xi: 40.0,
+    k_s: 20.0,
+    phi: 30.0,
+    eps1: 1.0,
+    eps2: 0.5,
+    gamma: 40.0,
+    eps_beta: 0.01,
+    h_f: 30.0,
+};
+
+/// The paper's ARC gains for the biped, n = 9, p = 3: [`PAPER_SCALAR_GAINS`] with the box and
+/// β̂(0) above.
 #[must_use]
 pub fn paper_gains() -> ArcGains {
-    ArcGains::paper_uniform(NDOF, &BETA_MIN, &BETA_MAX, &BETA_HAT0)
+    ArcGains::from_scalars(NDOF, &PAPER_SCALAR_GAINS, &BETA_MIN, &BETA_MAX, &BETA_HAT0)
 }
 
 impl ControllerSpec {
