@@ -14,7 +14,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Any, ClassVar, Literal, TypeAlias
 
-from arcbiped import _codegen_records, _native
+from arcbiped import _native
 from arcbiped._tree import from_tree
 
 #: A square matrix as nested tuples (row-major).
