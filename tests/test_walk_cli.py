@@ -22,10 +22,11 @@ def test_walk_writes_the_files(tmp_path: Path) -> None:
             assert path.stat().st_size > 1000, path
     assert (out / "joints.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     assert SimulationSetup.from_toml(out / "config.toml") == walk_setup(steps=2)
-    summary = json.loads((out / "summary.json").read_text())
-    assert summary["outcome"]["kind"] == "completed"
-    assert summary["steps_completed"] == 2
-    assert len(summary["step_durations_s"]) == 2
+    record = json.loads((out / "metrics.json").read_text())["cases"]["computed_torque"]
+    assert record["outcome"] == "completed"
+    assert record["steps_completed"] == 2
+    assert len(record["step_durations"]) == 2
+    assert "| computed_torque | completed | 2 |" in (out / "metrics.md").read_text()
     with np.load(out / "result.npz") as data:
         assert data["q"].shape[1] == 9
         assert data["steps_end"].shape == (2,)
@@ -39,9 +40,9 @@ def test_walk_from_a_config_and_a_failed_walk(tmp_path: Path) -> None:
     # Case 1 on the wrong masses β̂(0) does not complete the step: exit code 1, files written
     assert main(["walk", "--config", str(cfg), "--out", str(out), "--case", "io_pd"]) == 1
     assert SimulationSetup.from_toml(out / "config.toml").controller.case == "io_pd"
-    summary = json.loads((out / "summary.json").read_text())
-    assert summary["outcome"]["kind"] != "completed"
-    assert summary["outcome"]["message"]
+    record = json.loads((out / "metrics.json").read_text())["cases"]["io_pd"]
+    assert record["outcome"] != "completed"
+    assert record["failure"]
     assert (out / "stick_figure.png").stat().st_size > 1000
 
 

@@ -134,8 +134,8 @@ class Biped:
         """q̈ for each row, shape (N, 9)."""
     def regressor_batch(
         self, qs: ArrayLike, qds: ArrayLike, qdrs: ArrayLike, qddrs: ArrayLike
-    ) -> _Array:
-        """Y for each row, shape (N, 9, 3)."""
+    ) -> tuple[_Array, _Array]:
+        """(Y, f0) for each row, as ``regressor``: shapes (N, 9, 3) and (N, 9)."""
     def swing_foot_position_batch(self, qs: ArrayLike) -> _Array:
         """Swing foot position for each row, shape (N, 3)."""
     def impact_map(self, q: ArrayLike, qd: ArrayLike) -> tuple[_Array, _Array, _Array]:

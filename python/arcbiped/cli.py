@@ -1,10 +1,35 @@
-"""The ``arcbiped`` command line: one subcommand per task, each a thin call into the package."""
+"""The ``arcbiped`` command line: one subcommand per task, each a thin call into the package.
+
+Every subcommand gets one contract from :func:`main` (a single wrapper, no per-command copy):
+
+- **User error** (a missing or unreadable file, malformed TOML, a wrong type or value in a
+  setup, a bad option such as ``--steps 0``, an ``--out`` that is a file): one line on stderr,
+  ``arcbiped CMD: error: FILE: key: what was expected``, exit code 2. Commands check their
+  input before they create the output folder, so a user error creates nothing.
+- **Failure after the run started** (a run that cannot continue, a full disk): one line
+  naming the error and the complete files already written (every file is written atomically:
+  temporary file + rename, so a file on disk is whole), exit code 1.
+- **Ctrl-C** (``KeyboardInterrupt``): one line, exit code 130; complete files stay on disk
+  (a command may add a word through its ``interrupted`` hook: the sweep counts its runs on
+  disk and says that the same command resumes).
+
+Adding a command: write ``_add_NAME(sub)`` that creates the parser with :func:`add_command`
+(its function, the argument holding the output folder, an optional interrupt hook), adds the
+arguments and is called from :func:`build_parser`. The function takes the parsed arguments and
+returns the exit code; for bad input it raises an :class:`~arcbiped.ArcError` (or OSError)
+whose message names the file and the key, and it validates before creating ``--out``. A parser
+made with a plain ``sub.add_parser(...).set_defaults(func=...)`` gets the same contract (its
+output folder is taken to be ``--out``). Use :func:`positive_int` / :func:`positive_float` as
+argparse types for counts and durations.
+"""
 
 from __future__ import annotations
 
 import argparse
-from collections.abc import Sequence
-from typing import Any
+import sys
+from collections.abc import Callable, Sequence
+from pathlib import Path
+from typing import Any, NoReturn, cast
 
 from arcbiped import __version__
 from arcbiped.config import CASES
@@ -14,6 +39,62 @@ from arcbiped.config import CASES
 SWEEP_BACKENDS = ("local", "dask")
 SWEEP_CHUNK_SIZE = 64
 
+#: The exit codes of the contract.
+EXIT_FAILED, EXIT_USAGE, EXIT_INTERRUPTED = 1, 2, 130
+
+Command = Callable[[argparse.Namespace], int]
+#: What a command adds to the interrupt line, from its parsed arguments (None: nothing).
+InterruptHook = Callable[[argparse.Namespace], "str | None"]
+
+
+class _OneLineParser(argparse.ArgumentParser):
+    """An argument parser whose usage errors are one line (exit code 2)."""
+
+    def error(self, message: str) -> NoReturn:
+        self.exit(EXIT_USAGE, f"{self.prog}: error: {message} (see {self.prog} --help)\n")
+
+
+def positive_int(text: str) -> int:
+    """argparse type: an integer ≥ 1."""
+    try:
+        value = int(text)
+    except ValueError:
+        value = 0
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"expected an integer ≥ 1, got {text!r}")
+    return value
+
+
+def positive_float(text: str) -> float:
+    """argparse type: a finite number > 0."""
+    try:
+        value = float(text)
+    except ValueError:
+        value = float("nan")
+    if not 0.0 < value < float("inf"):
+        raise argparse.ArgumentTypeError(f"expected a finite number > 0, got {text!r}")
+    return value
+
+
+def add_command(
+    sub: argparse._SubParsersAction[argparse.ArgumentParser],
+    name: str,
+    func: Command,
+    *,
+    help: str,
+    description: str,
+    output: str | None = "out",
+    interrupted: InterruptHook | None = None,
+) -> argparse.ArgumentParser:
+    """Registers subcommand ``name`` running ``func`` under the contract of this module.
+
+    :param output: the argument holding the output folder (None: the command writes none).
+    :param interrupted: adds to the Ctrl-C line (e.g. how to resume).
+    """
+    parser = sub.add_parser(name, help=help, description=description)
+    parser.set_defaults(func=func, output_arg=output, interrupted=interrupted)
+    return parser
+
 
 def _cmd_version(_args: argparse.Namespace) -> int:
     print(f"arcbiped {__version__}")
@@ -21,24 +102,17 @@ def _cmd_version(_args: argparse.Namespace) -> int:
 
 
 def _cmd_sweep(args: argparse.Namespace) -> int:
-    import sys
-
-    from arcbiped import InvalidParameterError
     from arcbiped.sweep import run_sweep
 
-    try:
-        result = run_sweep(
-            args.spec,
-            args.out,
-            backend=args.backend,
-            scheduler=args.scheduler,
-            chunk_size=args.chunk_size,
-            workers=args.workers,
-            progress=not args.no_progress,
-        )
-    except InvalidParameterError as err:
-        print(f"arcbiped sweep: error: {err}", file=sys.stderr)
-        return 2
+    result = run_sweep(
+        args.spec,
+        args.out,
+        backend=args.backend,
+        scheduler=args.scheduler,
+        chunk_size=args.chunk_size,
+        workers=args.workers,
+        progress=not args.no_progress,
+    )
     print(
         f"{result.runs_total} runs ({result.runs_resumed} already on disk, "
         f"{result.runs_executed} run now) -> {result.results_path}; "
@@ -47,13 +121,26 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
     return 0
 
 
+def _sweep_interrupted(args: argparse.Namespace) -> str | None:
+    from arcbiped.sweep.storage import runs_on_disk
+
+    counted = runs_on_disk(Path(args.out))
+    if counted is None:
+        return None
+    done, total = counted
+    return f"{done} of {total} runs are on disk in {args.out}; the same command resumes"
+
+
 def _add_sweep(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
-    sweep = sub.add_parser(
+    sweep = add_command(
+        sub,
         "sweep",
+        _cmd_sweep,
         help="run (or resume) a Monte Carlo robustness sweep from a TOML spec",
         description="Runs every run of SPEC in chunks, writes them to DIR as Parquet "
         "(resumable: rerun the same command after an interruption), then the results "
         "table and a summary (docs/sweeps.md).",
+        interrupted=_sweep_interrupted,
     )
     sweep.add_argument("spec", metavar="SPEC", help="the sweep spec (TOML)")
     sweep.add_argument("--out", required=True, metavar="DIR", help="output directory")
@@ -65,39 +152,66 @@ def _add_sweep(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None
     )
     sweep.add_argument(
         "--chunk-size",
-        type=int,
+        type=positive_int,
         default=SWEEP_CHUNK_SIZE,
         metavar="N",
         help=f"runs per chunk file (default {SWEEP_CHUNK_SIZE})",
     )
     sweep.add_argument(
         "--workers",
-        type=int,
+        type=positive_int,
         metavar="N",
         help="LocalCluster worker processes (dask backend without --scheduler; default 2)",
     )
     sweep.add_argument("--no-progress", action="store_true", help="no progress bar")
-    sweep.set_defaults(func=_cmd_sweep)
 
 
 def _cmd_walk(args: argparse.Namespace) -> int:
-    """``--config F``: F's setup; ``--case`` and ``--steps`` then set only that one field
-    (``controller.case``, ``simulation.steps``) and keep every other value of F, its gains
-    included."""
+    """``--config F``: F's setup (any command's config file); ``--case`` and ``--steps`` then
+    set only that one field (``controller.case``, ``simulation.steps``) and keep every other
+    value of F, its gains included."""
     import dataclasses
 
-    from arcbiped.config import SimulationSetup
+    from arcbiped.experiments.config_file import read_setup
     from arcbiped.experiments.walk import run_walk, walk_setup
 
     if args.config is not None:
-        setup = SimulationSetup.from_toml(args.config)
+        setup = read_setup(args.config, "walk")
         if args.case is not None:
             controller = dataclasses.replace(setup.controller, case=args.case)
             setup = setup.replace(controller=controller)
     else:
         setup = walk_setup(case=args.case or "computed_torque")
     result, _paths = run_walk(args.out, setup, steps=args.steps)
-    return 0 if result.outcome.ok else 1
+    return 0 if result.outcome.ok else EXIT_FAILED
+
+
+def _add_walk(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
+    walk = add_command(
+        sub,
+        "walk",
+        _cmd_walk,
+        help="simulate a walk and save joint plots, a stick figure, the metrics and the data",
+        description="Default: exact-model computed torque, no uncertainty, starting on the "
+        "reference. Writes joints.png/pdf, stick_figure.png/pdf, metrics.json, metrics.md, "
+        "config.toml and result.npz (the trajectories) into --out. Exit code 1 if the robot "
+        "did not complete the steps.",
+    )
+    walk.add_argument("--steps", type=positive_int, default=None, help="steps to walk (default 4)")
+    walk.add_argument("--out", required=True, metavar="DIR", help="output directory")
+    walk.add_argument(
+        "--config",
+        default=None,
+        metavar="FILE",
+        help="a setup TOML, or the config.toml any command wrote (its [setup] and steps)",
+    )
+    walk.add_argument(
+        "--case",
+        choices=list(CASES),
+        default=None,
+        help="controller case (default computed_torque) with the paper's gains; with "
+        "--config, sets only controller.case and keeps the file's gains",
+    )
 
 
 def _cmd_experiment(args: argparse.Namespace) -> int:
@@ -122,13 +236,12 @@ def _cmd_experiment(args: argparse.Namespace) -> int:
         config = dataclasses.replace(config, plant=args.plant)
     if args.rapier_dt is not None:
         config = dataclasses.replace(config, rapier_dt=args.rapier_dt)
+    config.validate()
     print(f"arcbiped {args.command}: {config.steps} steps -> {args.out}", flush=True)
     doc = run(args.out, config)
-    from pathlib import Path
-
     print((Path(args.out) / "metrics.md").read_text(encoding="utf-8"))
     ok = all(r["outcome"] == "completed" for r in doc["cases"].values())
-    return 0 if ok or args.command == "compare" else 1
+    return 0 if ok or args.command == "compare" else EXIT_FAILED
 
 
 def _cmd_results(args: argparse.Namespace) -> int:
@@ -147,19 +260,27 @@ def _add_experiments(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -
         "compare": "Cases 1-4 (IO-PD, AC, RC, ARC) on one setup, with a metrics table",
     }
     for name, text in helps.items():
-        p = sub.add_parser(
+        p = add_command(
+            sub,
             name,
+            _cmd_experiment,
             help=text,
             description=f"{text}. Writes PNG and PDF figures, metrics.json, metrics.md and "
             "the config used (config.toml) into --out.",
         )
         p.add_argument("--out", required=True, metavar="DIR", help="output directory")
-        p.add_argument("--steps", type=int, default=None, help="steps to walk (default 3)")
+        p.add_argument(
+            "--steps",
+            type=positive_int,
+            default=None,
+            help="steps to walk (default: the config's, else 3)",
+        )
         p.add_argument(
             "--config",
             default=None,
             metavar="FILE",
-            help="experiment TOML ([experiment] and [setup] tables) or a plain setup TOML",
+            help="the config.toml any command wrote, or a plain setup TOML (its "
+            "simulation.steps is the step count)",
         )
         p.add_argument(
             "--plant",
@@ -169,102 +290,168 @@ def _add_experiments(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -
         )
         p.add_argument(
             "--rapier-dt",
-            type=float,
+            type=positive_float,
             default=None,
             metavar="S",
             help="rapier's step and control period (default 1e-5 s)",
         )
-        p.set_defaults(func=_cmd_experiment)
-    results = sub.add_parser(
+    results = add_command(
+        sub,
         "results",
+        _cmd_results,
         help="run fig3, fig4, compare and the long walks, and write docs/results.md",
         description="Generates the results document from actual runs: how each of the paper's "
         "five claims (docs/model.md §5) holds or does not, with the numbers.",
-    )
-    results.add_argument("--out", default="docs/results.md", help="the Markdown file")
-    results.add_argument(
-        "--work", default="out/results", metavar="DIR", help="where the runs' files go"
+        output="work",
     )
     results.add_argument(
-        "--long-steps", type=int, default=50, help="steps of the long walks (default 50)"
+        "--out", default="docs/results.md", metavar="FILE", help="the Markdown file (default: "
+        "docs/results.md)"
+    )  # fmt: skip
+    results.add_argument(
+        "--work",
+        default="out/results",
+        metavar="DIR",
+        help="where the runs' files go (default: out/results)",
     )
-    results.set_defaults(func=_cmd_results)
+    results.add_argument(
+        "--long-steps",
+        type=positive_int,
+        default=50,
+        metavar="N",
+        help="steps of the long walks (default: 50)",
+    )
 
 
 def _cmd_certify(args: argparse.Namespace) -> int:
-    import sys
-
-    from arcbiped import ArcError
-    from arcbiped.config import SimulationSetup
     from arcbiped.experiments.certify import run_certify
+    from arcbiped.experiments.config_file import read_setup
 
-    try:
-        setup = None if args.config is None else SimulationSetup.from_toml(args.config)
-        run_certify(args.out, setup, steps=args.steps, scan=args.scan)
-    except ArcError as err:
-        print(f"arcbiped certify: error: {err}", file=sys.stderr)
-        return 2
+    setup = None if args.config is None else read_setup(args.config, "certify")
+    run_certify(args.out, setup, steps=args.steps, scan=args.scan)
     return 0
 
 
 def _add_certify(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
-    cert = sub.add_parser(
+    cert = add_command(
+        sub,
         "certify",
+        _cmd_certify,
         help="check Theorem 1 (conditions C5, C6 and inequality (45)) on a setup's run",
         description="Simulates the setup (default: the paper's ARC setup, 3 steps) and "
         "computes the Theorem 1 certificate under the paper's printed bound and the "
         "corrected composite one (docs/theorem1.md). Writes certificate.md, "
-        "certificate.json, lyapunov.png/pdf and config.toml into --out; with --scan also "
-        "gain_scan.md/json and the re-certification of a passing nearby gain set in "
-        "recertified/. Prints whether the certificate holds; exit code 0 whether or not it "
-        "holds, 2 for an invalid setup.",
+        "certificate.json, lyapunov.png/pdf, metrics.json, metrics.md and config.toml into "
+        "--out; with --scan also gain_scan.md/json and the re-certification of a passing "
+        "nearby gain set in recertified/. Prints whether the certificate holds; exit code 0 "
+        "whether or not it holds, 2 for an invalid setup.",
     )
     cert.add_argument("--out", required=True, metavar="DIR", help="output directory")
-    cert.add_argument("--config", default=None, metavar="FILE", help="a setup TOML file")
-    cert.add_argument("--steps", type=int, default=None, metavar="N", help="steps (default 3)")
+    cert.add_argument(
+        "--config",
+        default=None,
+        metavar="FILE",
+        help="a setup TOML, or the config.toml any command wrote (its [setup] and steps)",
+    )
+    cert.add_argument(
+        "--steps", type=positive_int, default=None, metavar="N", help="steps (default 3)"
+    )
     cert.add_argument(
         "--scan",
         action="store_true",
         help="also scan ω_c × k_ξ and re-certify a passing candidate on its own run",
     )
-    cert.set_defaults(func=_cmd_certify)
 
 
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser with every subcommand registered."""
-    parser = argparse.ArgumentParser(
+    parser = _OneLineParser(
         prog="arcbiped",
         description="Adaptive robust control of a 9-DOF 3-D biped.",
     )
-    sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
-    version = sub.add_parser("version", help="print the arcbiped version")
-    version.set_defaults(func=_cmd_version)
+    parser.add_argument("--version", action="version", version=f"arcbiped {__version__}")
+    # every subparser is a _OneLineParser (argparse makes them of the parser's type)
+    sub = cast(
+        "argparse._SubParsersAction[argparse.ArgumentParser]",
+        parser.add_subparsers(dest="command", required=True, metavar="COMMAND"),
+    )
+    add_command(
+        sub,
+        "version",
+        _cmd_version,
+        help="print the arcbiped version",
+        description="Prints the version (as arcbiped --version).",
+        output=None,
+    )
     _add_sweep(sub)
-    walk = sub.add_parser(
-        "walk",
-        help="simulate a walk and save joint plots, a stick figure, the config and the data",
-        description="Default: exact-model computed torque, no uncertainty, starting on the "
-        "reference. Writes joints.png/pdf, stick_figure.png/pdf, config.toml, result.npz and "
-        "summary.json into --out. Exit code 1 if the robot did not complete the steps.",
-    )
-    walk.add_argument("--steps", type=int, default=None, help="steps to walk (default 4)")
-    walk.add_argument("--out", required=True, help="output directory")
-    walk.add_argument("--config", default=None, help="a setup TOML file (arcbiped.config)")
-    walk.add_argument(
-        "--case",
-        choices=list(CASES),
-        default=None,
-        help="controller case (default computed_torque) with the paper's gains; with "
-        "--config, sets only controller.case and keeps the file's gains",
-    )
-    walk.set_defaults(func=_cmd_walk)
+    _add_walk(sub)
     _add_experiments(sub)
     _add_certify(sub)
     return parser
 
 
+def _files(folder: Path | None) -> dict[Path, int]:
+    """Every complete file under ``folder`` with its mtime (ns); the temporaries of atomic
+    writes (hidden names: ``.NAME.*.tmp``, ``.tmp-*``) are not complete files."""
+    if folder is None or not folder.is_dir():
+        return {}
+    return {
+        p: p.stat().st_mtime_ns
+        for p in sorted(folder.rglob("*"))
+        if p.is_file() and not p.name.startswith(".")
+    }
+
+
+def _written(folder: Path | None, before: dict[Path, int]) -> str:
+    """The files this command wrote into ``folder`` (new or changed since ``before``)."""
+    if folder is None:
+        return ""
+    now = _files(folder)
+    new = [p for p, t in now.items() if before.get(p) != t]
+    if not new:
+        return f"; nothing was written to {folder}"
+    names = ", ".join(str(p.relative_to(folder)) for p in new[:6])
+    more = f" and {len(new) - 6} more" if len(new) > 6 else ""
+    return f"; the {len(new)} files written to {folder} are complete ({names}{more})"
+
+
+def _user_error(err: BaseException) -> bool:
+    from arcbiped import SimulationError
+
+    return isinstance(err, OSError) or not isinstance(err, SimulationError)
+
+
+def _message(err: BaseException) -> str:
+    if isinstance(err, OSError) and err.strerror:
+        where = f"{err.filename}: " if err.filename else ""
+        return f"{where}{err.strerror}"
+    return " ".join(str(err).split())
+
+
 def main(argv: Sequence[str] | None = None) -> int:
-    """Runs the command line; returns the process exit code."""
+    """Runs the command line under the contract of this module; returns the exit code."""
+    from arcbiped import ArcError
+
     args = build_parser().parse_args(argv)
-    result: int = args.func(args)
+    name = f"arcbiped {args.command}"
+    output_arg = getattr(args, "output_arg", "out")
+    folder = Path(getattr(args, output_arg)) if output_arg and hasattr(args, output_arg) else None
+    if folder is not None and folder.exists() and not folder.is_dir():
+        print(f"{name}: error: --{output_arg} {folder}: exists and is not a directory",
+              file=sys.stderr)  # fmt: skip
+        return EXIT_USAGE
+    before = _files(folder)
+    try:
+        result: int = args.func(args)
+    except KeyboardInterrupt:
+        hook: InterruptHook | None = getattr(args, "interrupted", None)
+        extra = hook(args) if hook is not None else None
+        tail = f"; {extra}" if extra else _written(folder, before)
+        print(f"{name}: interrupted{tail}", file=sys.stderr, flush=True)
+        return EXIT_INTERRUPTED
+    except (ArcError, OSError) as err:
+        code = EXIT_USAGE if _user_error(err) else EXIT_FAILED
+        written = _written(folder, before) if folder is not None and folder.exists() else ""
+        print(f"{name}: error: {_message(err)}{written}", file=sys.stderr, flush=True)
+        return code
     return result

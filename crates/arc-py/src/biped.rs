@@ -423,7 +423,7 @@ impl PyBiped {
         conv::batch_vectors_out(py, rows, NDOF, out)
     }
 
-    /// The regressor Y for each row: shape (N, 9, 3) (f0 ≡ 0 for this robot).
+    /// (Y, f0) for each row, as `regressor`: shapes (N, 9, 3) and (N, 9).
     fn regressor_batch<'py>(
         &self,
         py: Python<'py>,
@@ -431,7 +431,7 @@ impl PyBiped {
         qds: &Bound<'py, PyAny>,
         qdrs: &Bound<'py, PyAny>,
         qddrs: &Bound<'py, PyAny>,
-    ) -> PyResult<Bound<'py, PyArray3<f64>>> {
+    ) -> PyResult<crate::robot::BatchedRegressor<'py>> {
         let (qs, qds) = (
             Self::read_rows(py, "qs", qs)?,
             Self::read_rows(py, "qds", qds)?,
@@ -456,10 +456,13 @@ impl PyBiped {
             qddrs.as_slice(),
             &self.inner,
         );
-        let mut out = vec![0.0; rows * NDOF * NPARAMS];
-        py.detach(|| batch::regressor_batch(biped, q, qd, qdr, qddr, &mut out))
+        let (mut y, mut f0) = (vec![0.0; rows * NDOF * NPARAMS], vec![0.0; rows * NDOF]);
+        py.detach(|| batch::regressor_batch(biped, q, qd, qdr, qddr, &mut y, &mut f0))
             .map_err(|e| batch_err(py, &e))?;
-        conv::batch_matrices_out(py, (rows, NDOF, NPARAMS), out)
+        Ok((
+            conv::batch_matrices_out(py, (rows, NDOF, NPARAMS), y)?,
+            conv::batch_vectors_out(py, rows, NDOF, f0)?,
+        ))
     }
 
     /// Swing foot position (world, m) for each row: shape (N, 3).

@@ -20,7 +20,7 @@ use crate::errors::{ErrorKind, OrRaise, new_err};
 type MatrixAndVector<'py> = (Bound<'py, PyArray2<f64>>, Bound<'py, PyArray1<f64>>);
 
 /// The batched regressor's (Y (N, n, p), f0 (N, n)).
-type BatchedRegressor<'py> = (Bound<'py, PyArray3<f64>>, Bound<'py, PyArray2<f64>>);
+pub(crate) type BatchedRegressor<'py> = (Bound<'py, PyArray3<f64>>, Bound<'py, PyArray2<f64>>);
 
 /// One entry of ``uncertain``: ``("link", name)``, ``("mass", name)``, ``("payload", frame)`` or
 /// ``("payload", frame, (x, y, z))``.

@@ -186,31 +186,46 @@ pub fn forward_dynamics_batch(
     )
 }
 
-/// Y (9 × 3) for N states → out (N × 9 × 3); f0 ≡ 0 for this robot and is not returned.
+/// (Y, f0) for N states → `y_out` (N × 9 × 3) and `f0_out` (N × 9), as
+/// [`Biped::regressor_into`] (f0 ≡ 0 for this robot: every inertial term is in β).
 ///
 /// # Errors
-/// [`BatchError`] naming the first bad row.
+/// [`BatchError`] naming the first bad row, or a `y_out` / `f0_out` length that does not
+/// match the rows.
 pub fn regressor_batch(
     biped: &Biped,
     q: &[f64],
     qd: &[f64],
     qd_r: &[f64],
     qdd_r: &[f64],
-    out: &mut [f64],
+    y_out: &mut [f64],
+    f0_out: &mut [f64],
 ) -> Result<(), BatchError> {
+    const Y_WIDTH: usize = NDOF * NPARAMS;
+    let rows = f0_out.len() / NDOF;
+    check_rows("f0 output", f0_out, rows, NDOF)?;
+    check_rows("Y output", y_out, rows, Y_WIDTH)?;
+    let mut packed = vec![0.0; rows * (Y_WIDTH + NDOF)];
     run(
         biped,
         ["q", "qd", "qd_r", "qdd_r"],
         [q, qd, qd_r, qdd_r],
-        out,
-        NDOF * NPARAMS,
+        &mut packed,
+        Y_WIDTH + NDOF,
         |s, [q, qd, qdr, qddr], o| {
             s.biped
                 .regressor_into(q, qd, qdr, qddr, &mut s.y, &mut s.f0)?;
-            write_row_major(&s.y, o);
+            let (y, f0) = o.split_at_mut(Y_WIDTH);
+            write_row_major(&s.y, y);
+            f0.copy_from_slice(s.f0.as_slice());
             Ok(())
         },
-    )
+    )?;
+    for (row, chunk) in packed.chunks_exact(Y_WIDTH + NDOF).enumerate() {
+        y_out[row * Y_WIDTH..(row + 1) * Y_WIDTH].copy_from_slice(&chunk[..Y_WIDTH]);
+        f0_out[row * NDOF..(row + 1) * NDOF].copy_from_slice(&chunk[Y_WIDTH..]);
+    }
+    Ok(())
 }
 
 /// Swing foot position (world, m) for N states → out (N × 3).

@@ -185,8 +185,8 @@ fn batches_equal_single_calls_and_name_the_bad_row() {
         gen_rows(&mut r),
         gen_rows(&mut r),
     );
-    let mut y_batch = vec![0.0; rows * NDOF * 3];
-    regressor_batch(&b, &q, &qd, &qdr, &qddr, &mut y_batch).expect("batch");
+    let (mut y_batch, mut f0_batch) = (vec![0.0; rows * NDOF * 3], vec![1.0; rows * NDOF]);
+    regressor_batch(&b, &q, &qd, &qdr, &qddr, &mut y_batch, &mut f0_batch).expect("batch");
     let mut m_batch = vec![0.0; rows * NDOF * NDOF];
     mass_matrix_batch(&b, &q, &mut m_batch).expect("batch");
     for row in 0..rows {
@@ -203,6 +203,7 @@ fn batches_equal_single_calls_and_name_the_bad_row() {
                     "row {row} Y[{i},{c}]"
                 );
             }
+            assert_eq!(f0_batch[row * NDOF + i], f0[i], "row {row} f0[{i}]");
             for j in 0..NDOF {
                 assert_eq!(
                     m_batch[row * 81 + i * 9 + j],

@@ -3,7 +3,8 @@ a gain scan with the re-certification of a passing nearby gain set (docs/theorem
 
 Files written into the output folder, each atomically (temporary file + rename):
 ``certificate.md`` (the Rust report), ``certificate.json`` (:meth:`Certificate.to_json`),
-``lyapunov.png``/``.pdf`` and ``config.toml``; with the scan also ``gain_scan.md``,
+``lyapunov.png``/``.pdf``, ``metrics.json``/``metrics.md`` (the headline numbers per bound)
+and ``config.toml``; with the scan also ``gain_scan.md``,
 ``gain_scan.json`` and, for a passing candidate, the same four files in ``recertified/``.
 """
 
@@ -11,8 +12,10 @@ from __future__ import annotations
 
 import json
 import os
+from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 from matplotlib.figure import Figure
 
@@ -23,6 +26,7 @@ from arcbiped.certificate import (
     CertificateOptions,
     GainPoint,
     GainScan,
+    RateCertificate,
     certify,
     gains_with,
     scan_gains,
@@ -37,6 +41,8 @@ _LABELS = {
     "paper": r"paper's bound as printed ($k_{t3} = \min(k_3, \lambda_\xi)$)",
     "composite": "corrected composite bound",
 }
+
+_PLAIN_LABELS = {"paper": "paper's bound as printed", "composite": "corrected composite bound"}
 
 
 def _word(ok: bool) -> str:
@@ -78,11 +84,59 @@ def lyapunov_figure(cert: Certificate, title: str | None = None) -> Figure:
     return plot_lyapunov(panels, cert.paper.trace.pre_impact_t, title)
 
 
+def certificate_metrics(cert: Certificate) -> dict[str, Any]:
+    """The certificate's headline numbers as ``metrics.json`` (docs/metrics.md, "The
+    certificate"): the run, then per bound whether Theorem 1 holds and by what margin."""
+
+    def bound(rc: RateCertificate) -> dict[str, Any]:
+        return {
+            "holds": rc.holds,
+            "c5": rc.c5,
+            "c6": rc.c6,
+            "c6_margin": rc.margin,
+            "sigma": rc.sigma,
+            "kt3": rc.bounds.kt3,
+            "delta_max": rc.bounds.delta_max,
+            "violations_45": rc.violations_45,
+            "steps_45": len(rc.steps_45),
+        }
+
+    return {
+        "experiment": "certify",
+        "outcome": cert.outcome,
+        "steps_completed": cert.steps,
+        "integrator": cert.integrator,
+        "omega_c": cert.omega_c,
+        "k_xi": cert.k_xi,
+        "holds": cert.holds,
+        "holds_as_printed": cert.holds_as_printed,
+        "bounds": {"paper": bound(cert.paper), "composite": bound(cert.composite)},
+    }
+
+
+def certificate_metrics_markdown(metrics: Mapping[str, Any]) -> str:
+    """``metrics.md``: one row per bound."""
+    lines = [
+        f"# Theorem 1 certificate — {metrics['steps_completed']} steps, {metrics['outcome']}\n",
+        "| bound | holds | (C5) | (C6) | (C6) margin (s⁻¹) | σ | k_t3 (s⁻¹) | δ_max "
+        "| (45) violations |",
+        "|---|---|---|---|---|---|---|---|---|",
+    ]
+    for name, b in metrics["bounds"].items():
+        lines.append(
+            f"| {_PLAIN_LABELS.get(name, name)} | {b['holds']} | {b['c5']} | {b['c6']} "
+            f"| {b['c6_margin']:.3g} | {b['sigma']:.3g} | {b['kt3']:.3g} "
+            f"| {b['delta_max']:.3g} | {b['violations_45']}/{b['steps_45']} |"
+        )
+    return "\n".join(lines) + "\n"
+
+
 def write_certificate(
     out: str | os.PathLike[str], cert: Certificate, setup: SimulationSetup
 ) -> list[Path]:
-    """Writes ``certificate.md``, ``certificate.json``, ``lyapunov.png``/``.pdf`` and
-    ``config.toml`` into ``out`` (each atomically). :returns: the written paths."""
+    """Writes ``certificate.md``, ``certificate.json``, ``lyapunov.png``/``.pdf``,
+    ``metrics.json``, ``metrics.md`` and ``config.toml`` into ``out`` (each atomically).
+    :returns: the written paths."""
     out_dir = Path(out)
     out_dir.mkdir(parents=True, exist_ok=True)
     paths = []
@@ -97,6 +151,10 @@ def write_certificate(
     write_atomic(js, (cert.to_json() + "\n").encode())
     paths.append(js)
     paths += save_figure(lyapunov_figure(cert), out_dir / "lyapunov")
+    metrics = certificate_metrics(cert)
+    write_atomic(out_dir / "metrics.json", (json.dumps(metrics, indent=2) + "\n").encode())
+    write_atomic(out_dir / "metrics.md", certificate_metrics_markdown(metrics).encode())
+    paths += [out_dir / "metrics.json", out_dir / "metrics.md"]
     cfg = out_dir / "config.toml"
     setup.to_toml(cfg)
     paths.append(cfg)
@@ -145,6 +203,7 @@ def run_certify(
     s = paper_setup("arc") if setup is None else setup
     if steps is not None:
         s = s.with_steps(steps)
+    s.normalized()
     out_dir = Path(out)
     if not quiet:
         print(f"certifying: {s.controller.case}, {s.simulation.steps} steps", flush=True)

@@ -9,7 +9,6 @@ import dataclasses
 import json
 import math
 import os
-import sys
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -18,13 +17,9 @@ from typing import Any, TypeVar
 import numpy as np
 import tomli_w
 
-from arcbiped._native import InvalidParameterError
-
-if sys.version_info >= (3, 11):
-    import tomllib
-else:
-    import tomli as tomllib
+from arcbiped._native import ArcError, InvalidParameterError
 from arcbiped.config import Dopri5, Radau5, Rk4, SimulationSetup, paper_setup, write_atomic
+from arcbiped.experiments.config_file import in_file, is_experiment_config, read_toml
 from arcbiped.experiments.runner import run_all
 from arcbiped.simulation import Plant, SimulationResult
 
@@ -54,8 +49,10 @@ Config = TypeVar("Config", bound="ExperimentConfig")
 class ExperimentConfig:
     """The common settings of an experiment: the setup and how long to walk.
 
-    Saved as TOML with an ``[experiment]`` table (the fields below except ``setup``) and a
-    ``[setup]`` table (:class:`~arcbiped.config.SimulationSetup`'s dict).
+    Saved as TOML with an ``[experiment]`` table (the fields below except ``setup`` and
+    ``steps``) and a ``[setup]`` table (:class:`~arcbiped.config.SimulationSetup`'s dict). The
+    step count has one home in the file, ``setup.simulation.steps``: ``steps`` and the
+    setup's ``simulation.steps`` are kept equal (``steps`` wins on construction).
     """
 
     #: The experiment's base setup (default: the paper's Section V, ARC).
@@ -68,6 +65,35 @@ class ExperimentConfig:
     plant: str = "biped-dyn"
     #: rapier's step and control period (s), for ``plant = "rapier"``.
     rapier_dt: float = 1e-5
+
+    def __post_init__(self) -> None:
+        if isinstance(self.steps, int) and not isinstance(self.steps, bool):
+            object.__setattr__(self, "setup", self.setup.with_steps(self.steps))
+
+    def validate(self) -> None:
+        """Checks every setting and the setup's ranges, before anything runs or is written.
+
+        :raises InvalidParameterError: naming the key (``experiment.steps``,
+            ``controller.gains.phi``, …) and what was expected.
+        """
+        steps = self.steps
+        if isinstance(steps, bool) or not isinstance(steps, int) or steps < 1:
+            raise InvalidParameterError(f"experiment.steps: expected an integer ≥ 1, got {steps!r}")
+        if not isinstance(self.convergence_check, bool):
+            raise InvalidParameterError(
+                f"experiment.convergence_check: expected true or false, got "
+                f"{self.convergence_check!r}"
+            )
+        if self.plant not in ("biped-dyn", "rapier"):
+            raise InvalidParameterError(
+                f"experiment.plant: expected 'biped-dyn' or 'rapier', got {self.plant!r}"
+            )
+        dt = self.rapier_dt
+        if isinstance(dt, bool) or not isinstance(dt, (int, float)) or not 0.0 < dt < math.inf:
+            raise InvalidParameterError(
+                f"experiment.rapier_dt: expected a positive number of seconds, got {dt!r}"
+            )
+        self.setup.normalized()
 
     def run(self, setups: Sequence[SimulationSetup], label: str) -> list[SimulationResult]:
         """Runs the setups on this experiment's plant (in parallel, with progress)."""
@@ -93,10 +119,11 @@ class ExperimentConfig:
         return results[:-1], results[-1]
 
     def experiment_dict(self) -> dict[str, Any]:
-        """The ``[experiment]`` table."""
+        """The ``[experiment]`` table (every field but ``setup`` and ``steps``, which is the
+        setup's ``simulation.steps``)."""
         out: dict[str, Any] = {}
         for f in dataclasses.fields(self):
-            if f.name == "setup":
+            if f.name in ("setup", "steps"):
                 continue
             value = getattr(self, f.name)
             out[f.name] = (
@@ -114,9 +141,12 @@ class ExperimentConfig:
     @classmethod
     def from_mapping(cls: type[Config], data: Mapping[str, Any]) -> Config:
         """From ``{"experiment": {...}, "setup": {...}}``; a mapping without these tables is
-        read as a plain setup. Unknown experiment keys raise :class:`InvalidParameterError`."""
-        if "experiment" not in data and "setup" not in data:
-            return cls(setup=SimulationSetup.from_dict(data))
+        read as a plain setup. The steps are the setup's ``simulation.steps`` unless the
+        ``[experiment]`` table gives ``steps``. Unknown experiment keys raise
+        :class:`InvalidParameterError`."""
+        if not is_experiment_config(data):
+            setup = SimulationSetup.from_dict(data)
+            return cls(setup=setup, steps=setup.simulation.steps)
         unknown = set(data) - {"experiment", "setup"}
         if unknown:
             raise InvalidParameterError(f"experiment config: unknown tables {sorted(unknown)}")
@@ -125,7 +155,9 @@ class ExperimentConfig:
         bad = set(experiment) - names
         if bad:
             raise InvalidParameterError(
-                f"experiment: unknown keys {sorted(bad)} (known: {sorted(names)})"
+                f"[experiment] {', '.join(sorted(bad))}: not settings of this experiment "
+                f"(it knows {', '.join(sorted(names))}); a file written by another command "
+                "needs those keys removed"
             )
         for f in dataclasses.fields(cls):
             if f.name in experiment and isinstance(getattr(cls(), f.name), tuple):
@@ -133,13 +165,25 @@ class ExperimentConfig:
                     tuple(v) if isinstance(v, list) else v for v in experiment[f.name]
                 )
         setup = SimulationSetup.from_dict(data.get("setup", {}))
+        experiment.setdefault("steps", setup.simulation.steps)
         return cls(setup=setup, **experiment)
 
     @classmethod
     def from_toml(cls: type[Config], path: str | os.PathLike[str]) -> Config:
-        """Reads a configuration written by :meth:`to_toml` (or a plain setup TOML)."""
-        with open(path, "rb") as f:
-            return cls.from_mapping(tomllib.load(f))
+        """Reads a configuration written by any command (:meth:`to_toml`, or a plain setup)
+        and checks it (:meth:`validate`).
+
+        :raises ConfigFileError: naming the file, then the key and what was expected.
+        """
+        data = read_toml(path)
+        try:
+            config = cls.from_mapping(data)
+            config.validate()
+            return config
+        except ArcError as err:
+            raise in_file(path, err) from None
+        except TypeError as err:  # a wrong type in [experiment] reaching the dataclass
+            raise in_file(path, InvalidParameterError(f"experiment: {err}")) from None
 
     def run_setup(self) -> SimulationSetup:
         """The setup with this experiment's step count."""

@@ -6,6 +6,7 @@ state, f̃ and impact handling, and a metrics table per case.
 
 from __future__ import annotations
 
+import math
 import os
 from dataclasses import dataclass
 from pathlib import Path
@@ -13,7 +14,8 @@ from typing import Any
 
 import numpy as np
 
-from arcbiped.config import ControllerCase, SimulationSetup, paper_setup
+from arcbiped._native import InvalidParameterError
+from arcbiped.config import CASES, ControllerCase, SimulationSetup, paper_setup
 from arcbiped.experiments.common import (
     ExperimentConfig,
     metrics_markdown,
@@ -47,6 +49,21 @@ class CompareConfig(ExperimentConfig):
     #: No convergence re-runs by default for the comparison (fig3 checks ARC).
     convergence_check: bool = False
 
+    def validate(self) -> None:
+        """As :meth:`ExperimentConfig.validate`, and the cases and the extra AC gain."""
+        super().validate()
+        unknown = [c for c in self.cases if c not in CASES]
+        if not self.cases or unknown:
+            raise InvalidParameterError(
+                f"experiment.cases: expected a non-empty list of {', '.join(CASES)}, "
+                f"got {list(self.cases)!r}"
+            )
+        k = self.ac_extra_k_xi
+        if isinstance(k, bool) or not isinstance(k, (int, float)) or not 0.0 <= k < math.inf:
+            raise InvalidParameterError(
+                f"experiment.ac_extra_k_xi: expected a number ≥ 0 (0: skip), got {k!r}"
+            )
+
 
 def case_setups(cfg: CompareConfig) -> dict[str, SimulationSetup]:
     """One setup per case: the base setup with that case's paper controller."""
@@ -66,6 +83,7 @@ def run_compare(out: str | os.PathLike[str], config: CompareConfig | None = None
     """Runs every case (in parallel) and writes ``comparison.{png,pdf}``, the estimates of the
     adapting cases, ``metrics.json``, ``metrics.md`` and ``config.toml`` into ``out``."""
     cfg = CompareConfig() if config is None else config
+    cfg.validate()
     out_dir = Path(out)
     out_dir.mkdir(parents=True, exist_ok=True)
     setups = case_setups(cfg)

@@ -99,6 +99,7 @@ def run_fig3(out: str | os.PathLike[str], config: Fig3Config | None = None) -> d
     """Runs Fig. 3 and writes figures (PNG, PDF), ``metrics.json``, ``metrics.md`` and
     ``config.toml`` into ``out``. Returns the metrics document."""
     cfg = Fig3Config() if config is None else config
+    cfg.validate()
     out_dir = Path(out)
     out_dir.mkdir(parents=True, exist_ok=True)
     setup = cfg.run_setup()

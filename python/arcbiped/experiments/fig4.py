@@ -8,11 +8,13 @@ scaled to stay inside the bound (A = 1: ‖f̃‖ ≤ 27, ‖d‖ = 3), and the 
 from __future__ import annotations
 
 import dataclasses
+import math
 import os
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from arcbiped._native import InvalidParameterError
 from arcbiped.config import SimulationSetup
 from arcbiped.experiments.common import (
     ExperimentConfig,
@@ -44,6 +46,22 @@ class Fig4Config(ExperimentConfig):
         ("square wave A=10 P=2 s (literal)", 10.0, 2.0),
     )
 
+    def validate(self) -> None:
+        """As :meth:`ExperimentConfig.validate`, and each variant a [name, A ≥ 0, P ≥ 0]."""
+        super().validate()
+        for v in self.variants:
+            ok = (
+                isinstance(v, (tuple, list))
+                and len(v) == 3
+                and isinstance(v[0], str)
+                and all(isinstance(x, (int, float)) and 0.0 <= x < math.inf for x in v[1:])
+            )
+            if not ok:
+                raise InvalidParameterError(
+                    "experiment.variants: expected entries [name, amplitude N·m ≥ 0, "
+                    f"period s ≥ 0], got {v!r}"
+                )
+
 
 def variant_setups(cfg: Fig4Config) -> dict[str, SimulationSetup]:
     """One setup per variant (the base setup's baseline f̃ kept, the square wave added)."""
@@ -61,6 +79,7 @@ def run_fig4(out: str | os.PathLike[str], config: Fig4Config | None = None) -> d
     """Runs the variants and writes the main variant's figures, a comparison figure of all,
     ``metrics.json``, ``metrics.md`` and ``config.toml`` into ``out``."""
     cfg = Fig4Config() if config is None else config
+    cfg.validate()
     out_dir = Path(out)
     out_dir.mkdir(parents=True, exist_ok=True)
     setups = variant_setups(cfg)

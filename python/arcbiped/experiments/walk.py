@@ -7,7 +7,6 @@ Default: exact-model computed torque, no unmodeled term, starting on the referen
 from __future__ import annotations
 
 import dataclasses
-import json
 import os
 from pathlib import Path
 from typing import Any
@@ -22,8 +21,8 @@ from arcbiped.config import (
     SimulationSetup,
     UncertaintySpec,
     paper_setup,
-    write_atomic,
 )
+from arcbiped.experiments.common import metrics_markdown, metrics_record, write_json, write_text
 from arcbiped.experiments.runner import run_one
 from arcbiped.plotting import case_name, plot_joints, plot_stick_figure, save_figure
 from arcbiped.simulation import SimulationResult
@@ -84,13 +83,18 @@ def run_walk(
     quiet: bool = False,
 ) -> tuple[SimulationResult, list[Path]]:
     """Runs the walk and writes ``joints.{png,pdf}``, ``stick_figure.{png,pdf}``,
-    ``config.toml``, ``result.npz`` and ``summary.json`` into ``out`` (each atomically).
+    ``metrics.json`` (``{"experiment": "walk", "cases": {case: record}}``, the record of
+    :func:`~arcbiped.experiments.common.metrics_record`, docs/metrics.md), ``metrics.md``,
+    ``config.toml`` (the setup) and ``result.npz`` (the trajectories) into ``out``, each
+    atomically. The setup is checked before ``out`` is created.
 
     :returns: the result and the written paths.
+    :raises InvalidParameterError: an invalid setup (the key named), before anything is written.
     """
     s = walk_setup() if setup is None else setup
     if steps is not None:
         s = s.with_steps(steps)
+    s.normalized()
     out_dir = Path(out)
     out_dir.mkdir(parents=True, exist_ok=True)
     c = s.controller.case
@@ -116,11 +120,12 @@ def run_walk(
     fig = plot_stick_figure(points, segments, times, title=title)
     paths += save_figure(fig, out_dir / "stick_figure")
 
-    summary: dict[str, Any] = {"case": c, **result.summary(), "files": []}
-    summary_path = out_dir / "summary.json"
-    paths.append(summary_path)
-    summary["files"] = [p.name for p in paths]
-    write_atomic(summary_path, (json.dumps(summary, indent=2) + "\n").encode())
+    doc: dict[str, Any] = {"experiment": "walk", "cases": {c: metrics_record(result)}}
+    write_json(out_dir / "metrics.json", doc)
+    write_text(
+        out_dir / "metrics.md", f"# Walk — {case_name(c)}\n\n" + metrics_markdown(doc["cases"])
+    )
+    paths += [out_dir / "metrics.json", out_dir / "metrics.md"]
     if not quiet:
         durations = ", ".join(f"{d:.4f}" for d in result.step_durations)
         print(

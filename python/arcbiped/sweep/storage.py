@@ -114,6 +114,22 @@ def remove_stale_temporaries(directory: Path) -> int:
 # the results table
 
 
+def runs_on_disk(root: Path) -> tuple[int, int] | None:
+    """(runs in finished chunk files, total runs) of the sweep in ``root``; None when ``root``
+    holds no readable sweep manifest. Reads only the manifest and the chunk file names."""
+    try:
+        total = int(json.loads((root / MANIFEST).read_text(encoding="utf-8"))["total_runs"])
+        names = [p.name for p in (root / CHUNK_DIR).iterdir()]
+    except (OSError, ValueError, KeyError, TypeError):
+        return None
+    done = 0
+    for name in names:
+        m = _CHUNK_RE.match(name)
+        if m:
+            done += int(m.group(2)) - int(m.group(1))
+    return done, total
+
+
 def results_schema(plan: Plan) -> pa.Schema:
     """Inputs, then metrics; per-step columns for steps 1..K (K = the most steps of any cell).
 
