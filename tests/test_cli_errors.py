@@ -125,7 +125,8 @@ def test_sweep_spec_errors_are_one_line(tmp_path: Path, capsys: pytest.CaptureFi
     for spec, words in ((bad, "not valid TOML"), (tmp_path / "nope.toml", "cannot read")):
         assert main(["sweep", str(spec), "--out", str(tmp_path / "s"), "--no-progress"]) == 2
         line = _one_line(capsys, "sweep")
-        assert spec.name in line and words in line, line
+        assert spec.name in line, line
+        assert words in line, line
     assert not (tmp_path / "s").exists()
 
 
