@@ -26,6 +26,7 @@ argparse types for counts and durations.
 from __future__ import annotations
 
 import argparse
+import errno
 import sys
 from collections.abc import Callable, Sequence
 from pathlib import Path
@@ -415,10 +416,19 @@ def _written(folder: Path | None, before: dict[Path, int]) -> str:
     return f"; the {len(new)} files written to {folder} are complete ({names}{more})"
 
 
+#: OS errors that are a bad path given by the user (exit code 2); others (a full disk, an
+#: I/O error) are failures of the run (exit code 1).
+_PATH_ERRNOS = frozenset(
+    {errno.ENOENT, errno.EACCES, errno.EPERM, errno.ENOTDIR, errno.EISDIR, errno.EEXIST}
+)
+
+
 def _user_error(err: BaseException) -> bool:
     from arcbiped import SimulationError
 
-    return isinstance(err, OSError) or not isinstance(err, SimulationError)
+    if isinstance(err, OSError):
+        return err.errno in _PATH_ERRNOS
+    return not isinstance(err, SimulationError)
 
 
 def _message(err: BaseException) -> str:

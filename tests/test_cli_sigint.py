@@ -1,0 +1,155 @@
+"""Ctrl-C on every long subcommand: SIGINT after the run started ends the process with exit
+code 130 and one line on stderr, keeps the complete files and does not finish the run.
+
+The native runs stop at an interrupt only with the cancellation of the native core (issue
+15): before it, a run in flight finishes first, and the experiment commands below then exceed
+the hang guard. The sweep test uses a fake batch (tests/sweep_fakes.py) and shows the resume
+line and the resume itself. The time from SIGINT to exit is recorded as the test property
+``time_to_exit_s`` (reported, not asserted).
+"""
+
+from __future__ import annotations
+
+import os
+import signal
+import subprocess
+import sys
+import time
+from collections.abc import Callable
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+TINY = ROOT / "examples" / "sweeps" / "tiny.toml"
+#: Hang guard (s) for starting and for exiting; far above the expected ~1 s.
+GUARD = 120.0
+
+
+def _env() -> dict[str, str]:
+    return {**os.environ, "PYTHONPATH": os.pathsep.join([str(ROOT / "tests"), *sys.path])}
+
+
+def _interrupt(
+    argv: list[str], started: Callable[[str], bool], tmp_path: Path, script: str | None = None
+) -> tuple[int, str, float]:
+    """Runs the CLI, sends SIGINT once ``started(stdout so far)``, returns (rc, stderr,
+    seconds from SIGINT to exit)."""
+    stdout, stderr = tmp_path / "stdout", tmp_path / "stderr"
+    cmd = [sys.executable, "-m", "arcbiped", *argv] if script is None else [
+        sys.executable, "-c", script, *argv
+    ]  # fmt: skip
+    with stdout.open("w") as out, stderr.open("w") as err:
+        proc = subprocess.Popen(cmd, stdout=out, stderr=err, env=_env())
+        try:
+            deadline = time.monotonic() + GUARD
+            while not started(stdout.read_text()):
+                assert proc.poll() is None, stderr.read_text()
+                assert time.monotonic() < deadline, "the run did not start"
+                time.sleep(0.05)
+            time.sleep(1.0)  # native work in flight
+            assert proc.poll() is None, "the run ended before the interrupt"
+            sent = time.monotonic()
+            proc.send_signal(signal.SIGINT)
+            rc = proc.wait(timeout=GUARD)
+            elapsed = time.monotonic() - sent
+        finally:
+            if proc.poll() is None:
+                proc.kill()
+                proc.wait()
+    return rc, stderr.read_text(), elapsed
+
+
+def _assert_one_interrupt_line(stderr: str, command: str) -> str:
+    lines = [line for line in stderr.replace("\r", "\n").splitlines() if line.strip()]
+    assert len(lines) == 1, stderr
+    assert lines[0].startswith(f"arcbiped {command}: interrupted"), lines[0]
+    return lines[0]
+
+
+def _no_temporaries(folder: Path) -> None:
+    assert not [p for p in folder.rglob(".*") if p.is_file()]
+
+
+@pytest.mark.parametrize(
+    ("command", "extra", "banner"),
+    [
+        ("fig3", ["--steps", "60"], "arcbiped fig3: 60 steps"),
+        ("fig4", ["--steps", "60"], "arcbiped fig4: 60 steps"),
+        ("compare", ["--steps", "60"], "arcbiped compare: 60 steps"),
+        ("walk", ["--steps", "200"], "running walk"),
+        ("certify", ["--steps", "60"], "certifying"),
+    ],
+)
+def test_ctrl_c_stops_an_experiment(
+    tmp_path: Path,
+    record_property: Callable[[str, object], None],
+    command: str,
+    extra: list[str],
+    banner: str,
+) -> None:
+    out = tmp_path / "out"
+    argv = [command, "--out", str(out), *extra]
+    rc, stderr, elapsed = _interrupt(argv, lambda text: banner in text, tmp_path)
+    record_property("time_to_exit_s", round(elapsed, 2))
+    assert rc == 130, stderr
+    line = _assert_one_interrupt_line(stderr, command)
+    assert "Traceback" not in stderr
+    assert not (out / "metrics.json").exists(), "the run finished: nothing was interrupted"
+    if out.exists():
+        _no_temporaries(out)
+        assert str(out) in line
+
+
+def test_ctrl_c_stops_results(
+    tmp_path: Path, record_property: Callable[[str, object], None]
+) -> None:
+    work = tmp_path / "work"
+    argv = ["results", "--out", str(tmp_path / "results.md"), "--work", str(work)]
+    rc, stderr, elapsed = _interrupt(argv, lambda _: (work / "fig3").is_dir(), tmp_path)
+    record_property("time_to_exit_s", round(elapsed, 2))
+    assert rc == 130, stderr
+    _assert_one_interrupt_line(stderr, "results")
+    assert not (tmp_path / "results.md").exists()
+    _no_temporaries(work)
+
+
+SLOW_SWEEP = (
+    "import sys, time, sweep_fakes, arcbiped\n"
+    "sweep_fakes.install_globally()\n"
+    "fast = arcbiped.run_summaries\n"
+    "def slow(setups):\n"
+    "    time.sleep(0.5)\n"
+    "    return fast(setups)\n"
+    "arcbiped.run_summaries = slow\n"
+    "from arcbiped.cli import main\n"
+    "sys.exit(main(sys.argv[1:]))\n"
+)
+
+
+def test_ctrl_c_on_a_sweep_counts_the_runs_on_disk_and_the_same_command_resumes(
+    tmp_path: Path, record_property: Callable[[str, object], None]
+) -> None:
+    out = tmp_path / "sweep"
+    argv = ["sweep", str(TINY), "--out", str(out), "--chunk-size", "2", "--no-progress"]
+
+    def started(_: str) -> bool:
+        return bool(list((out / "chunks").glob("runs-*.parquet")))
+
+    rc, stderr, elapsed = _interrupt(argv, started, tmp_path, script=SLOW_SWEEP)
+    record_property("time_to_exit_s", round(elapsed, 2))
+    assert rc == 130, stderr
+    line = _assert_one_interrupt_line(stderr, "sweep")
+    on_disk = 2 * len(list((out / "chunks").glob("runs-*.parquet")))
+    assert 2 <= on_disk < 12
+    assert f"{on_disk} of 12 runs are on disk in {out}; the same command resumes" in line
+    _no_temporaries(out)
+    again = subprocess.run(
+        [sys.executable, "-c", SLOW_SWEEP, *argv],
+        capture_output=True,
+        text=True,
+        env=_env(),
+        timeout=GUARD,
+        check=True,
+    )
+    assert f"12 runs ({on_disk} already on disk, {12 - on_disk} run now)" in again.stdout
