@@ -4,6 +4,7 @@ a failure after the run started says which complete files it left; ``--version``
 
 from __future__ import annotations
 
+import argparse
 import errno
 import subprocess
 import sys
@@ -12,7 +13,7 @@ from pathlib import Path
 import pytest
 
 import arcbiped
-from arcbiped.cli import main
+from arcbiped.cli import build_parser, main
 
 ROOT = Path(__file__).resolve().parents[1]
 TINY = ROOT / "examples" / "sweeps" / "tiny.toml"
@@ -169,3 +170,12 @@ def test_results_help_shows_the_defaults(capsys: pytest.CaptureFixture[str]) -> 
     text = " ".join(capsys.readouterr().out.split())
     for default in ("default: docs/results.md", "default: out/results", "default: 50"):
         assert default in text
+
+
+def test_the_readme_lists_every_command() -> None:
+    readme = (ROOT / "README.md").read_text(encoding="utf-8")
+    sub = next(a for a in build_parser()._actions if isinstance(a, argparse._SubParsersAction))
+    for name in sub.choices:
+        if name != "version":
+            assert f"\narcbiped {name} " in readme, name
+    assert "arcbiped --version" in readme

@@ -24,6 +24,9 @@ ROOT = Path(__file__).resolve().parents[1]
 TINY = ROOT / "examples" / "sweeps" / "tiny.toml"
 #: Hang guard (s) for starting and for exiting; far above the expected ~1 s.
 GUARD = 120.0
+#: Steps of the interrupted runs: hours of work, so a run that is not cancelled trips the
+#: guard (a run in flight that ignored the interrupt would otherwise finish and exit).
+LONG = "20000"
 
 
 def _env() -> dict[str, str]:
@@ -74,11 +77,11 @@ def _no_temporaries(folder: Path) -> None:
 @pytest.mark.parametrize(
     ("command", "extra", "banner"),
     [
-        ("fig3", ["--steps", "60"], "arcbiped fig3: 60 steps"),
-        ("fig4", ["--steps", "60"], "arcbiped fig4: 60 steps"),
-        ("compare", ["--steps", "60"], "arcbiped compare: 60 steps"),
-        ("walk", ["--steps", "200"], "running walk"),
-        ("certify", ["--steps", "60"], "certifying"),
+        ("fig3", ["--steps", LONG], f"arcbiped fig3: {LONG} steps"),
+        ("fig4", ["--steps", LONG], f"arcbiped fig4: {LONG} steps"),
+        ("compare", ["--steps", LONG], f"arcbiped compare: {LONG} steps"),
+        ("walk", ["--steps", LONG], "running walk"),
+        ("certify", ["--steps", LONG], "certifying"),
     ],
 )
 def test_ctrl_c_stops_an_experiment(

@@ -1,10 +1,11 @@
 """arcbiped: adaptive robust control of a 9-DOF 3-D biped.
 
 The dynamics, controllers and hybrid simulation run in Rust (``arcbiped._native``); this
-package re-exports the typed public surface. Every error arcbiped raises derives from
-:class:`ArcError`; the ones about an argument's value (shape, finiteness, parameter range,
-positive definiteness) are also :class:`ValueError`; a value of the wrong Python type raises
-:class:`TypeMismatchError`, also a :class:`TypeError`.
+package re-exports the typed public surface, the setup's sections included (``RobotSpec``,
+``ControllerSpec``, ``GainsSpec``, … of :mod:`arcbiped.config`). Every error arcbiped raises
+derives from :class:`ArcError`; the ones about an argument's value (shape, finiteness,
+parameter range, positive definiteness) are also :class:`ValueError`; a value of the wrong
+Python type raises :class:`TypeMismatchError`, also a :class:`TypeError`.
 """
 
 from arcbiped._native import (
@@ -22,7 +23,26 @@ from arcbiped._native import (
     mirror,
 )
 from arcbiped.certificate import Certificate, CertificateOptions, GainScan, certify, scan_gains
-from arcbiped.config import CASES, OUTCOME_KINDS, SimulationSetup, paper_setup
+from arcbiped.config import (
+    CASES,
+    OUTCOME_KINDS,
+    Continuous,
+    ControllerSpec,
+    Dopri5,
+    FailureLimits,
+    GainsSpec,
+    GaitSpec,
+    InitialCondition,
+    NoiseSpec,
+    Radau5,
+    Rk4,
+    RobotSpec,
+    Sampled,
+    SimulationSetup,
+    SimulationSpec,
+    UncertaintySpec,
+    paper_setup,
+)
 from arcbiped.simulation import (
     Gait,
     Outcome,
@@ -40,19 +60,33 @@ __all__ = [
     "Biped",
     "Certificate",
     "CertificateOptions",
+    "Continuous",
+    "ControllerSpec",
+    "Dopri5",
+    "FailureLimits",
     "GainScan",
+    "GainsSpec",
     "Gait",
+    "GaitSpec",
+    "InitialCondition",
     "InvalidParameterError",
+    "NoiseSpec",
     "NonFiniteError",
     "NotPositiveDefiniteError",
     "Outcome",
+    "Radau5",
+    "Rk4",
     "Robot",
+    "RobotSpec",
+    "Sampled",
     "ShapeError",
     "SimulationError",
     "SimulationResult",
     "SimulationSetup",
+    "SimulationSpec",
     "StepRecord",
     "TypeMismatchError",
+    "UncertaintySpec",
     "UrdfError",
     "__version__",
     "certify",
