@@ -256,6 +256,11 @@ def test_sweep_figures_label_cells_with_swept_values(
         assert [t.get_text() for t in ax.get_xticklabels()] == labels
         assert "controller.gains.k_xi" in ax.get_xlabel()
         assert ax.get_ylabel()
+    # each box says how many completed runs it summarises
+    box = distribution_figure(result.results, plan, "final_error_inf", "e (rad)", "final error")
+    counts = [t.get_text() for t in box.axes[0].texts if t.get_text().startswith("n = ")]
+    completed = [r["success_rate"] * spec.samples for r in rows]
+    assert counts == [f"n = {round(c)}/{spec.samples}" for c in completed]
 
 
 def test_run_figures_of_a_one_step_run(tmp_path: Path) -> None:

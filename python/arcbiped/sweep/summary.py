@@ -211,6 +211,16 @@ def distribution_figure(
     data, positions, colors = [], [], []
     for cell in plan.cells:
         v = _finite(values[(cell_idx == cell.index) & ok])
+        # how many completed runs each box summarises (of the cell's samples)
+        ax.annotate(
+            f"n = {v.size}/{plan.spec.samples}",
+            (cell.index, 1.0),
+            xycoords=("data", "axes fraction"),
+            xytext=(0, -10),
+            textcoords="offset points",
+            ha="center",
+            fontsize=7,
+        )
         if v.size:
             data.append(v)
             positions.append(cell.index)
@@ -227,7 +237,9 @@ def distribution_figure(
             ax.set_yscale("log")
     else:
         ax.text(0.5, 0.5, "no completed run", transform=ax.transAxes, ha="center")
-    box = Patch(facecolor="white", edgecolor="k", label="box: quartiles, line: median")
+    box = Patch(
+        facecolor="white", edgecolor="k", label="box: quartiles, line: median (n: completed runs)"
+    )
     _case_legend(ax, [c.case for c in plan.cells], [box])
     ax.set_title(title)
     return fig
