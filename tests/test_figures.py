@@ -32,7 +32,7 @@ from arcbiped.plotting import (
     tracking_error_log_figure,
 )
 from arcbiped.plotting.lyapunov import LyapunovPanel, plot_lyapunov
-from arcbiped.plotting.style import JOINT_NAMES
+from arcbiped.plotting.style import JOINT_NAMES, MANY_IMPACTS, mark_impacts
 
 ROOT = Path(__file__).resolve().parent.parent
 UNIT = re.compile(r"\((rad|s|N·m|kg|m|J|fraction[^)]*)\)")
@@ -291,3 +291,12 @@ def test_run_figures_of_a_one_step_run(tmp_path: Path) -> None:
         [comparison_run(r, gains_label(r.setup)) for r in (arc, ac, rc)], "Cases — 1 step"
     )
     check_common(fig, fig.axes)
+
+
+def test_many_impacts_are_drawn_fainter() -> None:
+    """Over a long run the impact verticals stay visible without hiding the curves."""
+    for n, alpha in ((3, None), (MANY_IMPACTS + 1, 0.35)):
+        ax = Figure().add_subplot()
+        mark_impacts(ax, np.linspace(0.4, 20.0, n))
+        assert len(ax.lines) == n
+        assert {line.get_alpha() for line in ax.lines} == {alpha}

@@ -89,10 +89,17 @@ def case_name(case: str) -> str:
     return CASE_NAMES.get(case, case.replace("_", " "))
 
 
+#: Above this many impacts in a panel their verticals are drawn fainter (50 full-strength
+#: verticals over a 50-step run hide the curves).
+MANY_IMPACTS = 12
+
+
 def mark_impacts(ax: Axes, impacts: ArrayLike) -> None:
-    """Dotted verticals at the impact instants (s)."""
-    for t in np.asarray(impacts, dtype=np.float64).ravel():
-        ax.axvline(float(t), **IMPACT)
+    """Dotted verticals at the impact instants (s); fainter above ``MANY_IMPACTS``."""
+    times = np.asarray(impacts, dtype=np.float64).ravel()
+    faint = {"alpha": 0.35, "lw": 0.5} if len(times) > MANY_IMPACTS else {}
+    for t in times:
+        ax.axvline(float(t), **{**IMPACT, **faint})
 
 
 def impact_handle(label: str = IMPACT_LABEL) -> Line2D:
