@@ -9,6 +9,7 @@ import matplotlib as mpl
 import numpy as np
 from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
+from matplotlib.ticker import MaxNLocator
 from numpy.typing import ArrayLike
 
 
@@ -51,7 +52,7 @@ def plot_stick_figure(
         ax.set_zlim(0.0, max(hi[2], 0.1) + 0.05)
         extent = np.maximum(hi - lo, 1e-3) + np.array([0.1, 0.2, 0.05])
         ax.set_box_aspect(tuple(extent / extent.max()), zoom=1.05)
-        ax.set_yticks(np.round(np.linspace(lo[1] - 0.05, hi[1] + 0.05, 3), 2))
+        ax.yaxis.set_major_locator(MaxNLocator(3))  # round lateral ticks, few enough to read
         # the ground line under the feet
         ax.plot([lo[0] - 0.05, hi[0] + 0.05], [0.0, 0.0], [0.0, 0.0], color="0.6", lw=0.8)
     # labels padded away from the tick labels (the 3-D default overprints them)
@@ -61,7 +62,7 @@ def plot_stick_figure(
     ax.set_zlabel("z, height (m)", labelpad=8)
     ax.view_init(elev=15, azim=-65)
     sm = mpl.cm.ScalarMappable(cmap=cmap, norm=mpl.colors.Normalize(*span))
-    cax = fig.add_axes((0.9, 0.2, 0.02, 0.6))
+    cax = fig.add_axes((0.84, 0.2, 0.02, 0.6))
     fig.colorbar(sm, cax=cax, label="time $t$ (s)" if times is not None else "pose index")
     ax.legend(
         handles=[
