@@ -1,11 +1,13 @@
 """Ctrl-C on every long subcommand: SIGINT after the run started ends the process with exit
 code 130 and one line on stderr, keeps the complete files and does not finish the run.
 
-The native runs stop at an interrupt only with the cancellation of the native core (issue
-15): before it, a run in flight finishes first, and the experiment commands below then exceed
-the hang guard. The sweep test uses a fake batch (tests/sweep_fakes.py) and shows the resume
-line and the resume itself. The time from SIGINT to exit is recorded as the test property
-``time_to_exit_s`` (reported, not asserted).
+A native run stops at an interrupt only with the native core's interrupt polling (issue 15,
+branch ``robust``: a native call made from the main thread polls the signal handlers and
+cancels its runs; the CLI makes every native call there, experiments/runner.py). Before that
+merge a run in flight ignores SIGINT until it ends, and the experiment tests below trip the
+hang guard (their runs are hours long). The sweep test uses a fake batch (tests/sweep_fakes.py)
+and passes either way; it also shows the resume line and the resume. The time from SIGINT to
+exit is recorded as the test property ``time_to_exit_s`` (reported, not asserted).
 """
 
 from __future__ import annotations
