@@ -7,7 +7,7 @@ cancels its runs; the CLI makes every native call there, experiments/runner.py).
 merge a run in flight ignores SIGINT until it ends, and the experiment tests below trip the
 hang guard (their runs are hours long). The sweep test uses a fake batch (tests/sweep_fakes.py)
 and passes either way; it also shows the resume line and the resume. The time from SIGINT to
-exit is recorded as the test property ``time_to_exit_s`` (reported, not asserted).
+exit is printed (``pytest -rP`` shows it; reported, not asserted).
 """
 
 from __future__ import annotations
@@ -88,7 +88,6 @@ def _no_temporaries(folder: Path) -> None:
 )
 def test_ctrl_c_stops_an_experiment(
     tmp_path: Path,
-    record_property: Callable[[str, object], None],
     command: str,
     extra: list[str],
     banner: str,
@@ -96,7 +95,7 @@ def test_ctrl_c_stops_an_experiment(
     out = tmp_path / "out"
     argv = [command, "--out", str(out), *extra]
     rc, stderr, elapsed = _interrupt(argv, lambda text: banner in text, tmp_path)
-    record_property("time_to_exit_s", round(elapsed, 2))
+    print(f"time from SIGINT to exit: {elapsed:.2f} s")
     assert rc == 130, stderr
     line = _assert_one_interrupt_line(stderr, command)
     assert "Traceback" not in stderr
@@ -106,13 +105,11 @@ def test_ctrl_c_stops_an_experiment(
         assert str(out) in line
 
 
-def test_ctrl_c_stops_results(
-    tmp_path: Path, record_property: Callable[[str, object], None]
-) -> None:
+def test_ctrl_c_stops_results(tmp_path: Path) -> None:
     work = tmp_path / "work"
     argv = ["results", "--out", str(tmp_path / "results.md"), "--work", str(work)]
     rc, stderr, elapsed = _interrupt(argv, lambda _: (work / "fig3").is_dir(), tmp_path)
-    record_property("time_to_exit_s", round(elapsed, 2))
+    print(f"time from SIGINT to exit: {elapsed:.2f} s")
     assert rc == 130, stderr
     _assert_one_interrupt_line(stderr, "results")
     assert not (tmp_path / "results.md").exists()
@@ -133,7 +130,7 @@ SLOW_SWEEP = (
 
 
 def test_ctrl_c_on_a_sweep_counts_the_runs_on_disk_and_the_same_command_resumes(
-    tmp_path: Path, record_property: Callable[[str, object], None]
+    tmp_path: Path,
 ) -> None:
     out = tmp_path / "sweep"
     argv = ["sweep", str(TINY), "--out", str(out), "--chunk-size", "2", "--no-progress"]
@@ -142,7 +139,7 @@ def test_ctrl_c_on_a_sweep_counts_the_runs_on_disk_and_the_same_command_resumes(
         return bool(list((out / "chunks").glob("runs-*.parquet")))
 
     rc, stderr, elapsed = _interrupt(argv, started, tmp_path, script=SLOW_SWEEP)
-    record_property("time_to_exit_s", round(elapsed, 2))
+    print(f"time from SIGINT to exit: {elapsed:.2f} s")
     assert rc == 130, stderr
     line = _assert_one_interrupt_line(stderr, "sweep")
     on_disk = 2 * len(list((out / "chunks").glob("runs-*.parquet")))
