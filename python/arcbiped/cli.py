@@ -438,6 +438,17 @@ def _message(err: BaseException) -> str:
     return " ".join(str(err).split())
 
 
+def _load_numpy_bridge() -> None:
+    """Makes the native module load numpy's C API now, before the run: it does so at its
+    first array, running Python code, and a Ctrl-C landing in that import makes rust-numpy
+    panic (a traceback) instead of raising ``KeyboardInterrupt``."""
+    import numpy as np
+
+    from arcbiped import mirror
+
+    mirror(np.zeros(9))
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Runs the command line under the contract of this module; returns the exit code."""
     from arcbiped import ArcError
@@ -452,6 +463,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         return EXIT_USAGE
     before = _files(folder)
     try:
+        if output_arg is not None:
+            _load_numpy_bridge()
         result: int = args.func(args)
     except KeyboardInterrupt:
         hook: InterruptHook | None = getattr(args, "interrupted", None)
