@@ -32,7 +32,7 @@ from arcbiped.plotting import (
     tracking_error_log_figure,
 )
 from arcbiped.plotting.lyapunov import LyapunovPanel, plot_lyapunov
-from arcbiped.plotting.style import JOINT_NAMES
+from arcbiped.plotting.style import JOINT_NAMES, MANY_IMPACTS, mark_impacts
 
 ROOT = Path(__file__).resolve().parent.parent
 UNIT = re.compile(r"\((rad|s|N·m|kg|m|J|fraction[^)]*)\)")
@@ -256,6 +256,11 @@ def test_sweep_figures_label_cells_with_swept_values(
         assert [t.get_text() for t in ax.get_xticklabels()] == labels
         assert "controller.gains.k_xi" in ax.get_xlabel()
         assert ax.get_ylabel()
+    # each box says how many completed runs it summarises
+    box = distribution_figure(result.results, plan, "final_error_inf", "e (rad)", "final error")
+    counts = [t.get_text() for t in box.axes[0].texts if t.get_text().startswith("n = ")]
+    completed = [r["success_rate"] * spec.samples for r in rows]
+    assert counts == [f"n = {round(c)}/{spec.samples}" for c in completed]
 
 
 def test_run_figures_of_a_one_step_run(tmp_path: Path) -> None:
@@ -286,3 +291,12 @@ def test_run_figures_of_a_one_step_run(tmp_path: Path) -> None:
         [comparison_run(r, gains_label(r.setup)) for r in (arc, ac, rc)], "Cases — 1 step"
     )
     check_common(fig, fig.axes)
+
+
+def test_many_impacts_are_drawn_fainter() -> None:
+    """Over a long run the impact verticals stay visible without hiding the curves."""
+    for n, alpha in ((3, None), (MANY_IMPACTS + 1, 0.35)):
+        ax = Figure().add_subplot()
+        mark_impacts(ax, np.linspace(0.4, 20.0, n))
+        assert len(ax.lines) == n
+        assert {line.get_alpha() for line in ax.lines} == {alpha}
