@@ -15,7 +15,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let steps = args.next().map(|s| s.parse()).transpose()?.unwrap_or(3);
     let rtol: f64 = args.next().map(|s| s.parse()).transpose()?.unwrap_or(1e-8);
     let timing = match args.next().map(|s| s.parse::<f64>()).transpose()? {
-        Some(period) => ControlTiming::Sampled { period },
+        Some(period) => ControlTiming::zoh(period),
         None => ControlTiming::Continuous,
     };
     let params = BipedParams::paper();

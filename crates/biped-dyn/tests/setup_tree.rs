@@ -55,7 +55,7 @@ fn a_partial_union_merges_with_its_default_and_another_variant_replaces_it() {
     )
     .unwrap();
     assert_eq!(s.simulation.integrator, IntegratorChoice::Rk4 { dt: 1e-4 });
-    assert_eq!(s.simulation.timing, ControlTiming::Sampled { period: 1e-3 });
+    assert_eq!(s.simulation.timing, ControlTiming::zoh(1e-3));
     let s = read(json!({"noise": {"seed": 7}})).unwrap();
     assert_eq!(
         s.noise,
@@ -97,6 +97,7 @@ fn random_setup(rng: &mut ChaCha8Rng) -> Setup {
         period: 2e-3,
         sigma_q: rng.random_range(0.0..1e-3),
         sigma_qd: 1e-3,
+        ..NoiseSpec::default()
     });
     s.simulation.steps = rng.random_range(1..6);
     if rng.random_bool(0.5) {
@@ -105,7 +106,7 @@ fn random_setup(rng: &mut ChaCha8Rng) -> Setup {
         };
     }
     if rng.random_bool(0.5) {
-        s.simulation.timing = ControlTiming::Sampled { period: 1e-3 };
+        s.simulation.timing = ControlTiming::zoh(1e-3);
     }
     s.simulation.initial.velocity_error[4] = rng.random_range(-0.3..0.3);
     s

@@ -75,7 +75,7 @@ fn main() {
     }
     let runs = [
         ("biped-dyn continuous", ControlTiming::Continuous),
-        ("biped-dyn ZOH dt", ControlTiming::Sampled { period: dt }),
+        ("biped-dyn ZOH dt", ControlTiming::zoh(dt)),
     ];
     let mut reference = Vec::new();
     for (name, timing) in runs {

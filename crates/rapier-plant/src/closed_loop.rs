@@ -16,8 +16,9 @@
 //! samples restart at each step start, as on biped-dyn's plant). Rows are recorded at the
 //! rapier step nearest each `record_period` grid time.
 //!
-//! Per rapier step (torque held over it; the controller state by forward Euler, as
-//! biped-dyn's `ControlTiming::Sampled`):
+//! Per rapier step (torque held over it; the controller state at its rate, which a sampled
+//! timing's discretization sets as on biped-dyn's `ControlTiming::Sampled`; the one-sample
+//! computation delay is not supported here):
 //! 1. map rapier's state to (q, q̇) (stance labels), sample the gait, evaluate the controller
 //!    on the noisy measurements and the setup's unmodeled term f̃ (applied to the plant as −f̃,
 //!    as in biped-dyn);
@@ -46,7 +47,7 @@
 //! momentum balance over the contact steps) with the map's impulse.
 
 use arc_core::control::uncertainty::{SensorNoise, UnmodeledTerm};
-use arc_core::control::{Controller, ReferenceSample};
+use arc_core::control::{Controller, ReferenceSample, SampleSpec};
 use biped_dyn::gait::Gait;
 use biped_dyn::simulation::hybrid_loop::{Stop, failure};
 use biped_dyn::simulation::{
@@ -248,12 +249,19 @@ struct Evaluation {
 fn steps_per_sample(timing: ControlTiming, dt: f64) -> Option<usize> {
     match timing {
         ControlTiming::Continuous => Some(1),
-        ControlTiming::Sampled { period } => {
+        ControlTiming::Sampled { period, .. } => {
             let m = (period / dt).round();
             let whole = m >= 1.0 && (period / dt - m).abs() <= 1e-9 * m;
             whole.then_some(m as usize)
         }
     }
+}
+
+/// The sampled-data evaluation of a sampled timing at its realised period (None: continuous).
+fn sample_spec(timing: ControlTiming, period: f64) -> Option<SampleSpec> {
+    timing
+        .sample_spec()
+        .map(|spec| SampleSpec { period, ..spec })
 }
 
 impl ContactWalk<'_> {
@@ -280,7 +288,9 @@ impl ContactWalk<'_> {
         Ok(e)
     }
 
-    /// The controller's torque and state derivative from the measurements at t.
+    /// The controller's torque and state derivative from the measurements at t (`sample`:
+    /// the sampled-data evaluation of a sampled timing, whose state rate is the mean over the
+    /// period).
     #[allow(
         clippy::too_many_arguments,
         reason = "the controller's full input, named"
@@ -289,6 +299,7 @@ impl ContactWalk<'_> {
         &self,
         controller: &mut dyn Controller,
         e: &Evaluation,
+        sample: Option<SampleSpec>,
         t: f64,
         q: &[f64; NDOF],
         qd: &[f64; NDOF],
@@ -304,9 +315,11 @@ impl ContactWalk<'_> {
             qdd: &e.qdd_d,
         };
         let (q_m, qd_m) = measured.split_at(NDOF);
-        controller
-            .torque(t, q_m, qd_m, &reference, xc, u, xdot)
-            .map_err(|err| err.to_string())
+        match sample {
+            None => controller.torque(t, q_m, qd_m, &reference, xc, u, xdot),
+            Some(spec) => controller.sample(t, q_m, qd_m, &reference, spec, xc, u, xdot),
+        }
+        .map_err(|err| err.to_string())
     }
 
     /// The rapier steps of one phase up to its touchdown; with `until_window_done` (after the
@@ -363,7 +376,8 @@ impl ContactWalk<'_> {
                 u = l.u;
                 xdot.fill(0.0);
             } else if since_sample % per_sample == 0 {
-                self.control(controller, &e, t, &q, &qd, xc, &mut u, &mut xdot)
+                let spec = sample_spec(config.timing, per_sample as f64 * dt);
+                self.control(controller, &e, spec, t, &q, &qd, xc, &mut u, &mut xdot)
                     .map_err(|m| failure(FailureKind::ModelFailure, t, k, &q, &qd, m))?;
             }
             since_sample += 1;
@@ -543,7 +557,17 @@ impl HybridPlant for ContactWalk<'_> {
                 ),
             });
         }
-        if let ControlTiming::Sampled { period } = config.timing {
+        if let ControlTiming::Sampled {
+            computation_delay: true,
+            ..
+        } = config.timing
+        {
+            return Err(SimulationSetupError::Unsupported {
+                key: "simulation.timing.computation_delay",
+                reason: "the rapier plant applies each sample's torque at once".into(),
+            });
+        }
+        if let ControlTiming::Sampled { period, .. } = config.timing {
             if steps_per_sample(config.timing, dt).is_none() {
                 return Err(SimulationSetupError::Unsupported {
                     key: "simulation.timing.control_period",
@@ -587,7 +611,7 @@ impl HybridPlant for ContactWalk<'_> {
         let e = self.reference_and_unmodeled(gait, t, q, qd)?;
         let mut u = [0.0; NDOF];
         let mut xdot = vec![0.0; xc.len()];
-        self.control(controller, &e, t, q, qd, xc, &mut u, &mut xdot)?;
+        self.control(controller, &e, None, t, q, qd, xc, &mut u, &mut xdot)?;
         let mut b = [0.0; NPARAMS];
         Ok(Sample {
             t,

@@ -52,6 +52,7 @@ fn one_step_through_the_hybrid_loop() {
         period: 1e-3,
         sigma_q: 1e-4,
         sigma_qd: 1e-3,
+        ..NoiseSpec::default()
     });
     let mut sequence = Sequence::default();
     let walk = walk_on_rapier_observed(&setup, &options(), &mut sequence).expect("setup builds");
@@ -103,7 +104,7 @@ fn settings_the_contact_plant_cannot_honour_are_errors() {
     setup.simulation.integrator = IntegratorChoice::Rk4 { dt: 1e-4 };
     assert_eq!(unsupported(&setup), "simulation.integrator");
     let mut setup = Setup::paper(ControllerCase::Arc);
-    setup.simulation.timing = ControlTiming::Sampled { period: 1.5 * DT };
+    setup.simulation.timing = ControlTiming::zoh(1.5 * DT);
     assert_eq!(unsupported(&setup), "simulation.timing.control_period");
     let message = walk_on_rapier(&setup, &options())
         .err()

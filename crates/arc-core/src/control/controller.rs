@@ -6,7 +6,7 @@
 //! step (t = 0 and each impact) the simulator calls [`Controller::reset_at_step_start`], which
 //! is where the ARC law applies the corrected eq. (13) (docs/model.md §4.1: ξ(T_k⁺) = 0).
 
-use crate::control::ControlError;
+use crate::control::{ControlError, SampleSpec};
 
 /// The reference a controller tracks at one instant, each slice of length n.
 #[derive(Clone, Copy, Debug)]
@@ -51,6 +51,35 @@ pub trait Controller: Send {
         u: &mut [f64],
         state_dot: &mut [f64],
     ) -> Result<(), ControlError>;
+
+    /// Sampled-data evaluation (sampling.rs): the torque u (n) to hold over
+    /// [t, t + h) and the mean rate of the internal state over that period, (x_ctrl(t + h) −
+    /// x_ctrl(t))/h (`state_len()`), for the sample period and discretization of `sample`.
+    /// The default is the explicit zero-order hold: [`Controller::torque`] at t, whose state
+    /// derivative held over the period is forward Euler. A law with its own discretizations
+    /// (the ARC law and the AC and RC baselines) overrides it.
+    ///
+    /// # Errors
+    /// As [`Controller::torque`], and a [`ControlError::SolveFailed`] when an implicit
+    /// discretization's solve fails.
+    #[allow(
+        clippy::too_many_arguments,
+        reason = "the controller's full input, named"
+    )]
+    fn sample(
+        &mut self,
+        t: f64,
+        q: &[f64],
+        qd: &[f64],
+        reference: &ReferenceSample<'_>,
+        sample: SampleSpec,
+        state: &[f64],
+        u: &mut [f64],
+        state_rate: &mut [f64],
+    ) -> Result<(), ControlError> {
+        let _ = sample;
+        self.torque(t, q, qd, reference, state, u, state_rate)
+    }
 
     /// Resets the internal state at the start of a step (t = 0 and every impact).
     ///
@@ -104,6 +133,19 @@ impl<C: Controller + ?Sized> Controller for Box<C> {
         state_dot: &mut [f64],
     ) -> Result<(), ControlError> {
         (**self).torque(t, q, qd, reference, state, u, state_dot)
+    }
+    fn sample(
+        &mut self,
+        t: f64,
+        q: &[f64],
+        qd: &[f64],
+        reference: &ReferenceSample<'_>,
+        sample: SampleSpec,
+        state: &[f64],
+        u: &mut [f64],
+        state_rate: &mut [f64],
+    ) -> Result<(), ControlError> {
+        (**self).sample(t, q, qd, reference, sample, state, u, state_rate)
     }
     fn reset_at_step_start(
         &mut self,

@@ -29,12 +29,29 @@ pub enum ControlError {
         /// Why it is rejected, with the offending value.
         reason: String,
     },
+    /// An iterative solve inside a sampled law did not converge (e.g. the implicit robust
+    /// term of a sampled ARC law).
+    #[error("{what}: {reason}")]
+    SolveFailed {
+        /// Which solve.
+        what: &'static str,
+        /// Why, with the residual reached.
+        reason: String,
+    },
 }
 
 impl ControlError {
     /// Shorthand for [`ControlError::InvalidGain`].
     pub(crate) fn gain(what: &'static str, reason: impl Into<String>) -> Self {
         Self::InvalidGain {
+            what,
+            reason: reason.into(),
+        }
+    }
+
+    /// Shorthand for [`ControlError::SolveFailed`].
+    pub(crate) fn solve(what: &'static str, reason: impl Into<String>) -> Self {
+        Self::SolveFailed {
             what,
             reason: reason.into(),
         }

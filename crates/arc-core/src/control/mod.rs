@@ -17,6 +17,10 @@
 //! | `projection.rs` | [`SmoothProjection`]: π(β̂) | C3/C4, docs/model.md §4.3 |
 //! | `gains.rs` | [`ArcGains`]: all gains, paper values, validation | docs/model.md §4.2 |
 //! | `baselines/` | [`IoPd`] (Case 1), [`AdaptiveControl`] (Case 2, AC), [`RobustControl`] (Case 3, RC) | docs/model.md §4.4 |
+//! | `sampling.rs` | [`Discretization`], [`SampleSpec`]: sampled-data evaluation (explicit zero-order hold or implicit) | docs/model.md §4.6 |
+//! | `compensator_step.rs` | [`CompensatorStep`]: the compensator advanced exactly over a sample period (matrix exponential) | docs/model.md §4.6 |
+//! | `implicit_robust.rs` | [`ImplicitRobustSolver`]: backward-Euler sliding feedback A ξ̃ − u_r(ξ̃) = (M̂/h) ξ_k | docs/model.md §4.6, eq. (12) |
+//! | `shared_law/implicit_sample.rs` | the implicit sample of the shared law (ARC, AC, RC) | docs/model.md §4.6 |
 //! | `saturation.rs` | [`TorqueSaturation`]: optional torque limits | — |
 //! | `uncertainty/` | plant-side f̃(t, q, q̇) and sensor noise | docs/model.md §4.3 |
 //!
@@ -30,12 +34,15 @@ mod adaptive_robust;
 mod baselines;
 mod checks;
 mod compensator;
+mod compensator_step;
 mod condition_c5;
 pub mod controller;
 pub mod error;
 mod gains;
+mod implicit_robust;
 mod projection;
 mod robust_term;
+mod sampling;
 mod saturation;
 mod shared_law;
 mod sliding_variable;
@@ -44,10 +51,13 @@ pub mod uncertainty;
 pub use adaptive_robust::AdaptiveRobustControl;
 pub use baselines::{AdaptiveControl, IoPd, RobustControl};
 pub use compensator::Compensator;
+pub use compensator_step::CompensatorStep;
 pub use controller::{Controller, ReferenceSample};
 pub use error::ControlError;
 pub use gains::ArcGains;
+pub use implicit_robust::{ImplicitRobustSolver, ImplicitSolveStats};
 pub use projection::{SmoothProjection, smooth_project, smooth_project_derivative};
 pub use robust_term::{RobustEvaluation, RobustRegion, RobustTerm};
+pub use sampling::{Discretization, SampleSpec};
 pub use saturation::TorqueSaturation;
 pub use shared_law::LawDiagnostics;

@@ -196,6 +196,81 @@ impl RobustTerm {
     }
 }
 
+impl RobustTerm {
+    /// The Jacobian ∂u_r/∂ξ (n × n) of eq. (12) at `xi` (n) for a fixed robust gain `h_s`,
+    /// into `jac`, region by region (ξ̂ = ξ/‖ξ‖, c1′ = ξ̂ᵀ/(ε2 φ_h)):
+    /// - boundary layer: −K_s;
+    /// - transition: −(1 − c1) K_s − c1 h_s (I − ξ̂ξ̂ᵀ)/‖ξ‖ + (K_s ξ − h_s ξ̂) ξ̂ᵀ/(ε2 φ_h);
+    /// - switching: −h_s (I − ξ̂ξ̂ᵀ)/‖ξ‖.
+    ///
+    /// It is the Newton matrix of the implicit (backward-Euler) robust term
+    /// (implicit_robust.rs).
+    ///
+    /// # Errors
+    /// As [`Self::eval`].
+    pub fn jacobian(
+        &self,
+        xi: &[f64],
+        h_s: f64,
+        jac: &mut DMatrix<f64>,
+    ) -> Result<RobustEvaluation, ControlError> {
+        let n = self.ndof();
+        check_input("xi", xi, n)?;
+        check_non_negative("h_s", h_s)?;
+        if jac.shape() != (n, n) {
+            return Err(ControlError::Dynamics(
+                crate::DynamicsError::DimensionMismatch {
+                    what: "robust-term Jacobian",
+                    expected: format!("{n}x{n}"),
+                    got: format!("{}x{}", jac.nrows(), jac.ncols()),
+                },
+            ));
+        }
+        let phi_h = self.phi / (h_s + self.eps1);
+        let xi_norm = xi.iter().map(|v| v * v).sum::<f64>().sqrt();
+        let xi_v = DVectorView::from_slice(xi, n);
+        // −(I − ξ̂ξ̂ᵀ)/‖ξ‖ scaled by `s`, added to `jac`
+        let add_tangential = |jac: &mut DMatrix<f64>, s: f64| {
+            for i in 0..n {
+                jac[(i, i)] -= s / xi_norm;
+                for j in 0..n {
+                    jac[(i, j)] += s * xi[i] * xi[j] / (xi_norm * xi_norm * xi_norm);
+                }
+            }
+        };
+        let (region, c1) = if xi_norm <= phi_h {
+            jac.copy_from(&self.k_s);
+            jac.neg_mut();
+            (RobustRegion::BoundaryLayer, 0.0)
+        } else if xi_norm <= (1.0 + self.eps2) * phi_h {
+            let c1 = (xi_norm - phi_h) / (self.eps2 * phi_h);
+            jac.copy_from(&self.k_s);
+            jac.scale_mut(-(1.0 - c1));
+            add_tangential(jac, c1 * h_s);
+            let k_xi = &self.k_s * xi_v;
+            let w = self.eps2 * phi_h * xi_norm;
+            for i in 0..n {
+                let left = k_xi[i] - h_s * xi[i] / xi_norm;
+                for j in 0..n {
+                    jac[(i, j)] += left * xi[j] / w;
+                }
+            }
+            (RobustRegion::Transition, c1)
+        } else {
+            jac.fill(0.0);
+            add_tangential(jac, h_s);
+            (RobustRegion::Switching, 1.0)
+        };
+        Ok(RobustEvaluation {
+            h_s,
+            phi_h,
+            xi_norm,
+            c1,
+            region,
+        })
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

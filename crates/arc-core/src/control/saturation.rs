@@ -6,7 +6,7 @@
 //! reports when it clipped so that a run can say so.
 
 use crate::control::checks::check_slice;
-use crate::control::{ControlError, Controller, ReferenceSample};
+use crate::control::{ControlError, Controller, ReferenceSample, SampleSpec};
 
 /// A controller whose torque is clipped to |u_i| ≤ u_max,i.
 #[derive(Clone, Debug)]
@@ -95,6 +95,19 @@ impl<C: Controller> TorqueSaturation<C> {
     pub fn into_inner(self) -> C {
         self.inner
     }
+
+    /// Clips `u` to the limits and counts the call and any clipping.
+    fn clip(&mut self, u: &mut [f64]) {
+        self.calls += 1;
+        for ((ui, lim), c) in u.iter_mut().zip(&self.u_max).zip(&mut self.clipped) {
+            let v = ui.clamp(-*lim, *lim);
+            *c = v != *ui;
+            *ui = v;
+        }
+        if self.last_clipped() {
+            self.clip_events += 1;
+        }
+    }
 }
 
 impl<C: Controller> Controller for TorqueSaturation<C> {
@@ -127,15 +140,25 @@ impl<C: Controller> Controller for TorqueSaturation<C> {
         check_slice("u", u, self.u_max.len())?;
         self.inner
             .torque(t, q, qd, reference, state, u, state_dot)?;
-        self.calls += 1;
-        for ((ui, lim), c) in u.iter_mut().zip(&self.u_max).zip(&mut self.clipped) {
-            let v = ui.clamp(-*lim, *lim);
-            *c = v != *ui;
-            *ui = v;
-        }
-        if self.last_clipped() {
-            self.clip_events += 1;
-        }
+        self.clip(u);
+        Ok(())
+    }
+
+    fn sample(
+        &mut self,
+        t: f64,
+        q: &[f64],
+        qd: &[f64],
+        reference: &ReferenceSample<'_>,
+        sample: SampleSpec,
+        state: &[f64],
+        u: &mut [f64],
+        state_rate: &mut [f64],
+    ) -> Result<(), ControlError> {
+        check_slice("u", u, self.u_max.len())?;
+        self.inner
+            .sample(t, q, qd, reference, sample, state, u, state_rate)?;
+        self.clip(u);
         Ok(())
     }
 

@@ -9,15 +9,18 @@
 //!
 //! Controller state x_ctrl = [x_c (n); β̂ raw (p)] when adapting, [x_c (n)] otherwise.
 
+mod implicit_sample;
+
 use nalgebra::{DMatrix, DVector};
 
 use crate::LinearInParameters;
 use crate::control::adaptive_robust::{adaptation_rate, arc_torque};
 use crate::control::checks::{check_input, check_slice};
 use crate::control::{
-    Compensator, ControlError, Controller, ReferenceSample, RobustEvaluation, RobustTerm,
-    SmoothProjection,
+    Compensator, ControlError, Controller, Discretization, ReferenceSample, RobustEvaluation,
+    RobustTerm, SampleSpec, SmoothProjection,
 };
+use implicit_sample::ImplicitSampler;
 
 /// A borrowed view of the last evaluation of a law (after a [`Controller::torque`] call), for
 /// logging. Every slice has length n unless noted. Before the first call all entries are 0.
@@ -94,6 +97,8 @@ pub(crate) struct SharedLaw<M> {
     y_norm: f64,
     /// Robust-term scalars of the last evaluation.
     robust_eval: Option<RobustEvaluation>,
+    /// Buffers of the implicit discretization, built at its first sample.
+    implicit: Option<Box<ImplicitSampler>>,
 }
 
 /// Which pieces a [`SharedLaw`] uses.
@@ -184,6 +189,7 @@ impl<M: LinearInParameters + Send> SharedLaw<M> {
             u: DVector::zeros(n),
             y_norm: 0.0,
             robust_eval: None,
+            implicit: None,
         })
     }
 
@@ -345,6 +351,27 @@ impl<M: LinearInParameters + Send> Controller for SharedLaw<M> {
         Ok(())
     }
 
+    /// The explicit zero-order hold is [`Controller::torque`]; the implicit discretization is
+    /// implicit_sample.rs.
+    fn sample(
+        &mut self,
+        t: f64,
+        q: &[f64],
+        qd: &[f64],
+        reference: &ReferenceSample<'_>,
+        sample: SampleSpec,
+        state: &[f64],
+        u: &mut [f64],
+        state_rate: &mut [f64],
+    ) -> Result<(), ControlError> {
+        match sample.discretization {
+            Discretization::ZohExplicit => self.torque(t, q, qd, reference, state, u, state_rate),
+            Discretization::Implicit => {
+                self.sample_implicit(q, qd, reference, sample, state, u, state_rate)
+            }
+        }
+    }
+
     /// Corrected eq. (13): x_c such that ξ(T_k⁺) = 0; β̂ is left untouched (continuous).
     fn reset_at_step_start(
         &mut self,
@@ -356,6 +383,9 @@ impl<M: LinearInParameters + Send> Controller for SharedLaw<M> {
     ) -> Result<(), ControlError> {
         let n = self.n;
         self.load_errors(q, qd, reference, state)?;
+        if let Some(sampler) = &mut self.implicit {
+            sampler.previous = None;
+        }
         self.comp
             .reset_at_step_start(self.e.as_slice(), self.ed.as_slice(), &mut state[..n])
     }
@@ -401,6 +431,14 @@ macro_rules! delegate_controller {
                 self.law.diagnostics()
             }
 
+            /// The last backward-Euler solve of the implicit discretization (its iterations,
+            /// relative residual and eq. (12) evaluation at ξ̃); None before the first implicit
+            /// sample or for a law without a robust term.
+            #[must_use]
+            pub fn last_implicit_solve(&self) -> Option<$crate::control::ImplicitSolveStats> {
+                self.law.last_implicit_solve()
+            }
+
             /// The model.
             #[must_use]
             pub fn model(&self) -> &M {
@@ -438,6 +476,20 @@ macro_rules! delegate_controller {
                 state_dot: &mut [f64],
             ) -> Result<(), $crate::control::ControlError> {
                 self.law.torque(t, q, qd, reference, state, u, state_dot)
+            }
+            fn sample(
+                &mut self,
+                t: f64,
+                q: &[f64],
+                qd: &[f64],
+                reference: &$crate::control::ReferenceSample<'_>,
+                sample: $crate::control::SampleSpec,
+                state: &[f64],
+                u: &mut [f64],
+                state_rate: &mut [f64],
+            ) -> Result<(), $crate::control::ControlError> {
+                self.law
+                    .sample(t, q, qd, reference, sample, state, u, state_rate)
             }
             fn reset_at_step_start(
                 &mut self,

@@ -9,7 +9,7 @@
 
 use arc_core::DynamicsError;
 use arc_core::control::uncertainty::{SensorNoise, UnmodeledTerm};
-use arc_core::control::{ControlError, Controller, ReferenceSample};
+use arc_core::control::{ControlError, Controller, ReferenceSample, SampleSpec};
 use thiserror::Error;
 
 use crate::gait::{Gait, GaitError};
@@ -30,8 +30,9 @@ pub enum ClosedLoopError {
     Dynamics(#[from] DynamicsError),
 }
 
-/// The controller's measurements at t: (q, q̇) + η(t) with the sensor noise η (none: exact),
-/// into `measured` (18: q then q̇). Every plant measures through this function.
+/// The controller's measurements at t: (q, q̇) + η(t) with the sensor noise η, then rounded
+/// to the encoder resolutions when the sensor model has them (none: exact), into `measured`
+/// (18: q then q̇). Every plant measures through this function.
 ///
 /// # Errors
 /// The noise could not be evaluated (non-finite t).
@@ -50,6 +51,7 @@ pub fn measure(
         for (m, e) in measured.iter_mut().zip(eta) {
             *m += e;
         }
+        noise.quantize(measured)?;
     }
     Ok(())
 }
@@ -223,6 +225,42 @@ impl<'a> ClosedLoop<'a> {
             q_m,
             qd_m,
             &reference,
+            xc,
+            &mut self.u,
+            &mut self.state_dot,
+        )?;
+        Ok(())
+    }
+
+    /// The controller's sampled-data evaluation at (t, x) for `sample` (period and
+    /// discretization) into the scratch fields: q_d, q̇_d, q̈_d, the torque to hold in `u` and
+    /// the controller state's mean rate over the period in `state_dot`.
+    ///
+    /// # Errors
+    /// The reference or the controller failed.
+    pub fn evaluate_sample(
+        &mut self,
+        t: f64,
+        x: &[f64],
+        sample: SampleSpec,
+    ) -> Result<(), ClosedLoopError> {
+        self.gait
+            .sample(t, &mut self.q_d, &mut self.qd_d, &mut self.qdd_d)?;
+        let (q, rest) = x.split_at(NDOF);
+        let (qd, xc) = rest.split_at(NDOF);
+        measure(self.plant.noise.as_ref(), t, q, qd, &mut self.measured)?;
+        let reference = ReferenceSample {
+            q: &self.q_d,
+            qd: &self.qd_d,
+            qdd: &self.qdd_d,
+        };
+        let (q_m, qd_m) = self.measured.split_at(NDOF);
+        self.controller.sample(
+            t,
+            q_m,
+            qd_m,
+            &reference,
+            sample,
             xc,
             &mut self.u,
             &mut self.state_dot,

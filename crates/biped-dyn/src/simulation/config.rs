@@ -1,6 +1,7 @@
 //! What a simulation run does: number of steps, integrator and tolerance, control timing,
 //! the limits that declare a failure, and the initial tracking error (docs/model.md §3.2, §4.2).
 
+use arc_core::control::{Discretization, SampleSpec};
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
@@ -101,14 +102,73 @@ impl IntegratorChoice {
 pub enum ControlTiming {
     /// Inside the ODE at every evaluation, as in the paper.
     Continuous,
-    /// Sampled at a fixed period with a zero-order hold on the torque; the controller's own
-    /// state advances by its derivative held over the period (forward Euler). Samples restart
-    /// at every impact, where the controller is evaluated at once (event-triggered update).
+    /// Sampled at a fixed period with a zero-order hold on the torque (docs/model.md §4.6).
+    /// Samples restart at every impact, where the controller is evaluated at once
+    /// (event-triggered update).
     Sampled {
         /// Sample period (s), e.g. 1e-3 for 1 kHz.
         #[serde(rename = "control_period")]
         period: f64,
+        /// How the held torque and the controller's state over the period are computed:
+        /// `"zoh_explicit"` (default; the continuous law at the sample, its state by forward
+        /// Euler) or `"implicit"` (exact compensator step, per-sample adaptation, backward-Euler
+        /// sliding feedback; the laws without one fall back to the explicit hold).
+        #[serde(default)]
+        discretization: Discretization,
+        /// One-sample computation delay: the torque computed at a sample is applied from the
+        /// next sample on (default false).
+        #[serde(default)]
+        computation_delay: bool,
+        /// κ > 0 of the implicit discretization: its prediction model uses κ·β̂_π (default 1,
+        /// the controller's own estimate; it must not be heavier than the plant by more than
+        /// a third, docs/model.md §4.6).
+        #[serde(default = "unit_scale")]
+        prediction_scale: f64,
     },
+}
+
+fn unit_scale() -> f64 {
+    1.0
+}
+
+impl ControlTiming {
+    /// Sampled with the explicit zero-order hold and no delay, at `period` (s).
+    #[must_use]
+    pub fn zoh(period: f64) -> Self {
+        ControlTiming::Sampled {
+            period,
+            discretization: Discretization::ZohExplicit,
+            computation_delay: false,
+            prediction_scale: 1.0,
+        }
+    }
+
+    /// The controller's sampled-data evaluation (None: continuous).
+    #[must_use]
+    pub fn sample_spec(&self) -> Option<SampleSpec> {
+        match *self {
+            ControlTiming::Continuous => None,
+            ControlTiming::Sampled {
+                period,
+                discretization,
+                prediction_scale,
+                ..
+            } => Some(SampleSpec {
+                period,
+                discretization,
+                prediction_scale,
+            }),
+        }
+    }
+
+    /// The sample period (None: continuous).
+    #[must_use]
+    pub fn period(&self) -> Option<f64> {
+        match *self {
+            ControlTiming::Continuous => None,
+            ControlTiming::Sampled { period, .. } => Some(period),
+        }
+    }
 }
 
 /// The limits beyond which a run is a failure (docs/model.md §3.2, §4.5).
@@ -246,9 +306,17 @@ impl SimulationConfig {
                 check_range("simulation.integrator.dt", dt, dt > 0.0, POSITIVE)?;
             }
         }
-        if let ControlTiming::Sampled { period } = self.timing {
+        if let ControlTiming::Sampled {
+            period,
+            prediction_scale,
+            ..
+        } = self.timing
+        {
             let path = "simulation.timing.control_period";
             check_range(path, period, period > 0.0, POSITIVE)?;
+            let path = "simulation.timing.prediction_scale";
+            let k = prediction_scale;
+            check_range(path, k, k > 0.0, POSITIVE)?;
         }
         let l = &self.limits;
         let h = l.min_hip_height;

@@ -37,12 +37,18 @@ const DIVERGED_STATE: f64 = 1e6;
 /// The rigid plant of the hybrid loop (module doc).
 pub struct RigidPlant<'a> {
     plant: &'a mut Plant,
+    /// With a one-sample computation delay: the torque computed at the last sample, applied
+    /// over the next period (None before the first sample).
+    delayed: Option<[f64; NDOF]>,
 }
 
 impl<'a> RigidPlant<'a> {
     /// The hybrid-loop plant of `plant` (true masses, unmodeled term, sensor noise).
     pub fn new(plant: &'a mut Plant) -> Self {
-        Self { plant }
+        Self {
+            plant,
+            delayed: None,
+        }
     }
 }
 
@@ -264,7 +270,7 @@ impl HybridPlant for RigidPlant<'_> {
         ];
         let segment_end = |from: f64| match config.timing {
             ControlTiming::Continuous => t_end,
-            ControlTiming::Sampled { period } => (from + period).min(t_end),
+            ControlTiming::Sampled { period, .. } => (from + period).min(t_end),
         };
         let mut cl = ClosedLoop::new(self.plant, controller, gait);
         // integrate the phase, segment by segment in sampled mode
@@ -282,12 +288,22 @@ impl HybridPlant for RigidPlant<'_> {
             };
             let held = match config.timing {
                 ControlTiming::Continuous => None,
-                ControlTiming::Sampled { .. } => {
+                ControlTiming::Sampled {
+                    computation_delay, ..
+                } => {
                     cl.set_held(None);
-                    cl.evaluate_control(t, &x)
+                    let Some(spec) = config.timing.sample_spec() else {
+                        unreachable!("a sampled timing has a sample spec")
+                    };
+                    cl.evaluate_sample(t, &x, spec)
                         .map_err(|e| fail_here(&x, e.to_string()))?;
+                    let applied = match (computation_delay, self.delayed) {
+                        (true, Some(previous)) => previous,
+                        _ => cl.u,
+                    };
+                    self.delayed = Some(cl.u);
                     let held = Held {
-                        u: cl.u,
+                        u: applied,
                         state_dot: cl.state_dot.clone(),
                     };
                     let u = held.u;

@@ -10,7 +10,8 @@
 
 use arc_core::DynamicsError;
 use arc_core::control::uncertainty::{
-    BaselineUnmodeled, SensorNoise, SmoothFriction, SquareWave, SumOfTerms, UnmodeledTerm,
+    BaselineUnmodeled, Quantization, SensorNoise, SmoothFriction, SquareWave, SumOfTerms,
+    UnmodeledTerm,
 };
 use arc_core::control::{
     AdaptiveControl, AdaptiveRobustControl, ArcGains, ControlError, Controller, IoPd,
@@ -126,6 +127,10 @@ pub struct NoiseSpec {
     pub sigma_q: f64,
     /// Standard deviation on q̇ (rad/s).
     pub sigma_qd: f64,
+    /// Encoder resolution on q (rad), applied after the noise; 0: not quantized.
+    pub q_resolution: f64,
+    /// Resolution of the measured q̇ (rad/s), applied after the noise; 0: not quantized.
+    pub qd_resolution: f64,
 }
 
 impl Default for NoiseSpec {
@@ -135,6 +140,8 @@ impl Default for NoiseSpec {
             period: 1e-3,
             sigma_q: 0.0,
             sigma_qd: 0.0,
+            q_resolution: 0.0,
+            qd_resolution: 0.0,
         }
     }
 }
@@ -293,7 +300,14 @@ impl Setup {
             Some(n) => {
                 let mut sigma = [n.sigma_q; 2 * NDOF];
                 sigma[NDOF..].fill(n.sigma_qd);
-                Some(SensorNoise::new(n.seed, n.period, &sigma)?)
+                let noise = SensorNoise::new(n.seed, n.period, &sigma)?;
+                if n.q_resolution > 0.0 || n.qd_resolution > 0.0 {
+                    let mut resolution = [n.q_resolution; 2 * NDOF];
+                    resolution[NDOF..].fill(n.qd_resolution);
+                    Some(noise.with_quantization(Quantization::new(&resolution)?)?)
+                } else {
+                    Some(noise)
+                }
             }
         })
     }
@@ -355,6 +369,12 @@ impl Setup {
                 n.sigma_qd >= 0.0,
                 NON_NEGATIVE,
             )?;
+            for (key, r) in [
+                ("noise.q_resolution", n.q_resolution),
+                ("noise.qd_resolution", n.qd_resolution),
+            ] {
+                check_range(key, r, r >= 0.0, NON_NEGATIVE)?;
+            }
         }
         self.build_noise().map_err(|e| invalid("noise", &e))?;
         self.simulation.validate()?;

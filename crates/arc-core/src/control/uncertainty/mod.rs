@@ -14,6 +14,7 @@ mod baseline;
 mod friction;
 mod measured;
 mod noise;
+mod quantization;
 mod square_wave;
 mod sum;
 
@@ -21,6 +22,7 @@ pub use baseline::BaselineUnmodeled;
 pub use friction::SmoothFriction;
 pub use measured::{Measured, NormReport};
 pub use noise::{SensorNoise, hashed_standard_normal};
+pub use quantization::Quantization;
 pub use square_wave::SquareWave;
 pub use sum::SumOfTerms;
 

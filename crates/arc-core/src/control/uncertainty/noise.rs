@@ -11,7 +11,7 @@ use std::f64::consts::PI;
 
 use crate::control::ControlError;
 use crate::control::checks::check_slice;
-use crate::control::uncertainty::check_setting;
+use crate::control::uncertainty::{Quantization, check_setting};
 
 /// SplitMix64 finaliser (Steele, Lea & Flood 2014): a bijective 64-bit mixer.
 fn splitmix64(mut z: u64) -> u64 {
@@ -45,6 +45,8 @@ pub struct SensorNoise {
     period: f64,
     /// σ (m), standard deviation per channel, ≥ 0.
     sigma: Vec<f64>,
+    /// Encoder quantization applied after the noise (None: exact).
+    quantization: Option<Quantization>,
 }
 
 impl SensorNoise {
@@ -59,7 +61,39 @@ impl SensorNoise {
             seed,
             period,
             sigma: sigma.to_vec(),
+            quantization: None,
         })
+    }
+
+    /// The same noise followed by `quantization` (quantization.rs) on the same m channels.
+    ///
+    /// # Errors
+    /// [`ControlError::InvalidSetting`] when the quantization has another number of channels.
+    pub fn with_quantization(mut self, quantization: Quantization) -> Result<Self, ControlError> {
+        if quantization.channels() != self.sigma.len() {
+            return Err(ControlError::setting(
+                "resolution",
+                format!(
+                    "expected {} channels, got {}",
+                    self.sigma.len(),
+                    quantization.channels()
+                ),
+            ));
+        }
+        self.quantization = Some(quantization);
+        Ok(self)
+    }
+
+    /// Rounds measured values (m, noise already added) to the encoder resolutions; a no-op
+    /// without quantization.
+    ///
+    /// # Errors
+    /// [`ControlError::Dynamics`] when `values` does not have length m.
+    pub fn quantize(&self, values: &mut [f64]) -> Result<(), ControlError> {
+        match &self.quantization {
+            Some(q) => q.apply(values),
+            None => Ok(()),
+        }
     }
 
     /// Number of channels m.
