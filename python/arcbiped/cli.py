@@ -122,6 +122,10 @@ def _cmd_experiment(args: argparse.Namespace) -> int:
         config = dataclasses.replace(config, plant=args.plant)
     if args.rapier_dt is not None:
         config = dataclasses.replace(config, rapier_dt=args.rapier_dt)
+    if getattr(args, "rate", None) is not None:
+        from arcbiped.experiments.rates import digital_setup
+
+        config = dataclasses.replace(config, setup=digital_setup(config.setup, args.rate))
     print(f"arcbiped {args.command}: {config.steps} steps -> {args.out}", flush=True)
     doc = run(args.out, config)
     from pathlib import Path
@@ -174,6 +178,15 @@ def _add_experiments(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -
             metavar="S",
             help="rapier's step and control period (default 1e-5 s)",
         )
+        if name == "fig3":
+            p.add_argument(
+                "--rate",
+                type=float,
+                default=None,
+                metavar="HZ",
+                help="run the digital controller: sampled at HZ, implicit discretization "
+                "(docs/model.md §4.6)",
+            )
         p.set_defaults(func=_cmd_experiment)
     results = sub.add_parser(
         "results",
@@ -189,6 +202,36 @@ def _add_experiments(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -
         "--long-steps", type=int, default=50, help="steps of the long walks (default 50)"
     )
     results.set_defaults(func=_cmd_results)
+
+
+def _cmd_rates(args: argparse.Namespace) -> int:
+    """rates: the sampled controllers across sample rates (docs/model.md §4.6)."""
+    import dataclasses
+    from pathlib import Path
+
+    from arcbiped.experiments.rates import RatesConfig, run_rates
+
+    config = RatesConfig() if args.config is None else RatesConfig.from_toml(args.config)
+    if args.steps is not None:
+        config = dataclasses.replace(config, steps=args.steps)
+    print(f"arcbiped rates: {config.steps} steps -> {args.out}", flush=True)
+    run_rates(args.out, config)
+    print((Path(args.out) / "metrics.md").read_text(encoding="utf-8"))
+    return 0
+
+
+def _add_rates(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
+    text = "sampled ARC (explicit hold, implicit) and the baselines across sample rates"
+    p = sub.add_parser(
+        "rates",
+        help=text,
+        description=f"{text}. Writes rates.png/pdf, metrics.json, metrics.md and config.toml "
+        "into --out.",
+    )
+    p.add_argument("--out", required=True, metavar="DIR", help="output directory")
+    p.add_argument("--steps", type=int, default=None, help="steps to walk (default 50)")
+    p.add_argument("--config", default=None, metavar="FILE", help="experiment or setup TOML")
+    p.set_defaults(func=_cmd_rates)
 
 
 def _cmd_certify(args: argparse.Namespace) -> int:
@@ -259,6 +302,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     walk.set_defaults(func=_cmd_walk)
     _add_experiments(sub)
+    _add_rates(sub)
     _add_certify(sub)
     return parser
 

@@ -34,6 +34,9 @@ def _at(tree: Any, *path: str) -> Any:
 ControllerCase: TypeAlias = Literal['io_pd', 'ac', 'rc', 'arc', 'computed_torque']
 
 
+Discretization: TypeAlias = Literal['zoh_explicit', 'implicit']
+
+
 Side: TypeAlias = Literal['left', 'right']
 
 
@@ -193,6 +196,10 @@ class NoiseSpec:
     sigma_q: float = _at(_FILLED_0, 'noise', 'sigma_q')
     #: Standard deviation on q̇ (rad/s).
     sigma_qd: float = _at(_FILLED_0, 'noise', 'sigma_qd')
+    #: Encoder resolution on q (rad), applied after the noise; 0: not quantized.
+    q_resolution: float = _at(_FILLED_0, 'noise', 'q_resolution')
+    #: Resolution of the measured q̇ (rad/s), applied after the noise; 0: not quantized.
+    qd_resolution: float = _at(_FILLED_0, 'noise', 'qd_resolution')
 
 
 @dataclass(frozen=True)
@@ -239,14 +246,26 @@ class Continuous:
 
 @dataclass(frozen=True)
 class Sampled:
-    """Sampled at a fixed period with a zero-order hold on the torque; the controller's own
-    state advances by its derivative held over the period (forward Euler). Samples restart
-    at every impact, where the controller is evaluated at once (event-triggered update)."""
+    """Sampled at a fixed period with a zero-order hold on the torque (docs/model.md §4.6).
+    Samples restart at every impact, where the controller is evaluated at once
+    (event-triggered update)."""
 
     TAG: ClassVar[tuple[str, str]] = ('mode', 'sampled')
 
     #: Sample period (s), e.g. 1e-3 for 1 kHz.
     control_period: float
+    #: How the held torque and the controller's state over the period are computed:
+    #: `"zoh_explicit"` (default; the continuous law at the sample, its state by forward
+    #: Euler) or `"implicit"` (exact compensator step, per-sample adaptation, backward-Euler
+    #: sliding feedback; the laws without one fall back to the explicit hold).
+    discretization: Discretization
+    #: One-sample computation delay: the torque computed at a sample is applied from the
+    #: next sample on (default false).
+    computation_delay: bool
+    #: κ > 0 of the implicit discretization: its prediction model uses κ·β̂_π (default 1,
+    #: the controller's own estimate; it must not be heavier than the plant by more than
+    #: a third, docs/model.md §4.6).
+    prediction_scale: float
 
 
 @dataclass(frozen=True)
@@ -316,6 +335,7 @@ __all__ = [
     "Continuous",
     "ControllerCase",
     "ControllerSpec",
+    "Discretization",
     "Dopri5",
     "FailureLimits",
     "GainsSpec",

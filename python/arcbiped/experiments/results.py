@@ -23,6 +23,7 @@ from arcbiped.experiments.compare import CompareConfig, run_compare
 from arcbiped.experiments.fig3 import Fig3Config, run_fig3
 from arcbiped.experiments.fig4 import Fig4Config, run_fig4
 from arcbiped.experiments.plant_comparison import plant_section, run_plant_comparison
+from arcbiped.experiments.rates import RatesConfig, rates_section, run_rates
 from arcbiped.experiments.runner import run_all
 
 __all__ = ["claims", "write_results"]
@@ -148,7 +149,15 @@ def _sampled_runs(steps: int) -> dict[str, Record]:
     base = Fig3Config().run_setup().with_steps(steps)
     setups = {
         f"ARC, ZOH {1 / p:g} Hz": base.replace(
-            simulation=dataclasses.replace(base.simulation, timing=Sampled(control_period=p))
+            simulation=dataclasses.replace(
+                base.simulation,
+                timing=Sampled(
+                    control_period=p,
+                    discretization="zoh_explicit",
+                    computation_delay=False,
+                    prediction_scale=1.0,
+                ),
+            )
         )
         for p in (1e-3, 1e-4)
     }
@@ -172,6 +181,7 @@ def write_results(
     )
     sampled = _sampled_runs(3)
     plants = run_plant_comparison(work_dir / "plants")
+    rates = run_rates(work_dir / "rates", RatesConfig(steps=long_steps))
     setup = Fig3Config().setup
     beta0_error = float(
         np.linalg.norm(np.subtract(setup.controller.gains.beta_hat0, setup.robot.masses))
@@ -190,6 +200,7 @@ def write_results(
         long,
         long_steps,
         plant_section(plants),
+        rates_section(rates),
     )
     path = Path(out)
     path.parent.mkdir(parents=True, exist_ok=True)
@@ -225,6 +236,7 @@ def _document(
     long: list[dict[str, str]],
     long_steps: int,
     plants: str,
+    rates: str,
 ) -> str:
     return f"""# Results: the paper's claims, reproduced
 
@@ -267,6 +279,7 @@ robust term's transition slope and the smallest eigenvalue of M give local rates
 1e6 s⁻¹.
 
 {metrics_markdown(sampled)}
+{rates}
 {plants}
 Files (figures, metrics.json, metrics.md, config.toml of every run) are under the `--work`
 directory of the command that generated this page.
