@@ -30,16 +30,18 @@ def rates_figure(
     title: str,
 ) -> Figure:
     """``metrics`` are (key, axis label) pairs; ``continuous[case][key]`` the continuous-time
-    value of each case (dashed line). Values are drawn on log axes; failed runs (None) leave
-    a gap, marked by an x on the bottom axis."""
+    value of each case (dashed line). Positive values are drawn on log axes; failed runs
+    (None) leave a gap, marked by an x on the bottom axis."""
     fig = Figure(figsize=(11.0, 3.0 * ((len(metrics) + 1) // 2)))
     axes = fig.subplots((len(metrics) + 1) // 2, 2, squeeze=False).ravel()
     markers = "osD^v<>ph*"
     lines = []
     for ax, (key, label) in zip(axes, metrics, strict=False):
+        plotted = False
         for i, s in enumerate(series):
-            xs = [r for r, v in zip(s.rates, s.values[key], strict=True) if v is not None]
-            ys = [v for v in s.values[key] if v is not None]
+            drawn = [(r, v) for r, v in zip(s.rates, s.values[key], strict=True) if v and v > 0]
+            xs, ys = [r for r, _ in drawn], [v for _, v in drawn]
+            plotted = plotted or bool(drawn)
             (line,) = ax.plot(xs, ys, marker=markers[i % len(markers)], label=s.label)
             failed = [r for r, v in zip(s.rates, s.values[key], strict=True) if v is None]
             if failed:
@@ -67,7 +69,10 @@ def rates_figure(
                     color="0.3",
                 )
         ax.set_xscale("log")
-        ax.set_yscale("log")
+        if plotted:
+            ax.set_yscale("log")
+        else:
+            ax.text(0.5, 0.5, "no completed run", transform=ax.transAxes, ha="center")
         ax.set_xlabel("sample rate (Hz)")
         ax.set_ylabel(label)
         ax.grid(True, which="both", linewidth=0.3)
