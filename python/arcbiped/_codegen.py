@@ -214,7 +214,11 @@ class Generator:
             annotation = self.py_type(prop, sub or (), src)
             for line in (prop.get("description") or "").strip().splitlines():
                 lines.append(f"    #: {line.strip()}")
-            lines.append(f"    {key}: {annotation}{self.default(annotation, sub, src)}")
+            default = self.default(annotation, sub, src)
+            if sub is None and isinstance(prop.get("default"), (bool, int, float, str)):
+                # a variant outside the paper's tree: the serde default the schema states
+                default = f" = {prop['default']!r}"
+            lines.append(f"    {key}: {annotation}{default}")
         return "\n".join(lines).rstrip("\n")
 
     def default(self, annotation: str, path: tuple[str, ...] | None, source: str) -> str:

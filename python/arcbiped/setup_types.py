@@ -258,14 +258,14 @@ class Sampled:
     #: `"zoh_explicit"` (default; the continuous law at the sample, its state by forward
     #: Euler) or `"implicit"` (exact compensator step, per-sample adaptation, backward-Euler
     #: sliding feedback; the laws without one fall back to the explicit hold).
-    discretization: Discretization
+    discretization: Discretization = 'zoh_explicit'
     #: One-sample computation delay: the torque computed at a sample is applied from the
     #: next sample on (default false).
-    computation_delay: bool
+    computation_delay: bool = False
     #: κ > 0 of the implicit discretization: its prediction model uses κ·β̂_π (default 1,
     #: the controller's own estimate; it must not be heavier than the plant by more than
     #: a third, docs/model.md §4.6).
-    prediction_scale: float
+    prediction_scale: float = 1.0
 
 
 @dataclass(frozen=True)
