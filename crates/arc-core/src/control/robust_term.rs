@@ -361,6 +361,41 @@ mod tests {
     }
 
     #[test]
+    fn jacobian_matches_central_differences_in_every_region() {
+        let k_s =
+            DMatrix::from_row_slice(3, 3, &[20.0, 3.0, -1.0, 3.0, 15.0, 2.0, -1.0, 2.0, 10.0]);
+        let t = RobustTerm::new(k_s, 30.0, 1.0, 0.5, 2.0, 5.0).unwrap();
+        let h_s = t.gain(7.0); // φ_h = 1.5, outer boundary 2.25
+        let dir = [0.48, 0.6, 0.64]; // unit length
+        let mut jac = DMatrix::zeros(3, 3);
+        for (norm, region) in [
+            (1.0, RobustRegion::BoundaryLayer),
+            (1.9, RobustRegion::Transition),
+            (4.0, RobustRegion::Switching),
+        ] {
+            let xi: Vec<f64> = dir.iter().map(|d| d * norm).collect();
+            let ev = t.jacobian(&xi, h_s, &mut jac).unwrap();
+            assert_eq!(ev.region, region);
+            let step = 1e-6;
+            for j in 0..3 {
+                let (mut plus, mut minus) = (xi.clone(), xi.clone());
+                plus[j] += step;
+                minus[j] -= step;
+                let (up, _) = eval(&t, &plus, h_s);
+                let (um, _) = eval(&t, &minus, h_s);
+                for i in 0..3 {
+                    let fd = (up[i] - um[i]) / (2.0 * step);
+                    assert!(
+                        (jac[(i, j)] - fd).abs() < 1e-6 * (1.0 + fd.abs()),
+                        "{region:?} ({i}, {j}): {} vs {fd}",
+                        jac[(i, j)]
+                    );
+                }
+            }
+        }
+    }
+
+    #[test]
     fn bad_gains_rejected() {
         let k = DMatrix::identity(2, 2) * 20.0;
         assert!(matches!(
