@@ -78,7 +78,13 @@ def rates_figure(
         ax.grid(True, which="both", linewidth=0.3)
     for ax in axes[len(metrics) :]:
         ax.set_visible(False)
-    fig.legend(handles=lines, loc="upper center", ncol=min(4, len(lines)), fontsize=7)
+    fig.legend(
+        handles=lines,
+        loc="upper center",
+        bbox_to_anchor=(0.5, 0.97),
+        ncol=min(4, len(lines)),
+        fontsize=7,
+    )
     fig.suptitle(title, y=0.995, fontsize=9)
     fig.subplots_adjust(top=0.86, hspace=0.45, wspace=0.3)
     return fig
