@@ -286,15 +286,17 @@ impl HybridPlant for RigidPlant<'_> {
                     message,
                 )
             };
-            let held = match config.timing {
-                ControlTiming::Continuous => None,
+            let computation_delay = matches!(
+                config.timing,
                 ControlTiming::Sampled {
-                    computation_delay, ..
-                } => {
+                    computation_delay: true,
+                    ..
+                }
+            );
+            let held = match config.timing.sample_spec() {
+                None => None,
+                Some(spec) => {
                     cl.set_held(None);
-                    let Some(spec) = config.timing.sample_spec() else {
-                        unreachable!("a sampled timing has a sample spec")
-                    };
                     cl.evaluate_sample(t, &x, spec)
                         .map_err(|e| fail_here(&x, e.to_string()))?;
                     let applied = match (computation_delay, self.delayed) {
