@@ -1,6 +1,6 @@
 """Type stubs of the native core ``arcbiped._native`` (Rust, PyO3)."""
 
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from typing import Any, final
 
 import numpy as np
@@ -281,6 +281,15 @@ def simulate_rapier(setup: dict[str, Any], dt: float = 1e-5) -> dict[str, Any]:
 
 def simulate_batch(setups: list[dict[str, Any]]) -> list[dict[str, Any]]:
     """Runs several simulations in parallel; returns the result dicts in order."""
+
+def tracking_setup(setup: Mapping[str, Any] | None = None) -> dict[str, Any]:
+    """A tracking setup with every default filled in (validated)."""
+
+def track(robot: Robot, setup: Mapping[str, Any] | None = None) -> dict[str, Any]:
+    """Runs one tracking experiment of a fixed-base robot (GIL released); the result dict."""
+
+def track_batch(robot: Robot, setups: list[Mapping[str, Any]]) -> list[dict[str, Any]]:
+    """Runs several tracking setups of one robot in parallel; the result dicts in order."""
 
 def certificate_schema() -> dict[str, Any]:
     """The definitions of the certificate's report types (JSON schema), by Rust type name."""

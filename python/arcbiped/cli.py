@@ -230,6 +230,38 @@ def _add_certify(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> No
     cert.set_defaults(func=_cmd_certify)
 
 
+def _cmd_track(args: argparse.Namespace) -> int:
+    """track: ARC and baselines on a URDF robot; exit 1 if a run stopped early."""
+    from arcbiped.experiments.track import read_config, run_track
+
+    setup, controllers = read_config(args.config)
+    if args.controllers is not None:
+        controllers = tuple(args.controllers.split(","))
+    report = run_track(args.urdf, args.out, setup, controllers)
+    print((report.files[0].parent / "metrics.md").read_text(encoding="utf-8"))
+    return 0 if report.ok else 1
+
+
+def _add_track(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
+    track = sub.add_parser(
+        "track",
+        help="ARC against AC and RC tracking a joint trajectory on a fixed-base URDF robot",
+        description="Writes positions/error/torques/estimates figures, metrics.json, "
+        "metrics.md and config.toml into --out (docs/urdf.md). Exit code 1 if a run stopped "
+        "early.",
+    )
+    track.add_argument("--urdf", required=True, metavar="FILE", help="the robot (URDF)")
+    track.add_argument("--out", required=True, metavar="DIR", help="output directory")
+    track.add_argument("--config", default=None, metavar="FILE", help="a tracking setup (TOML)")
+    track.add_argument(
+        "--controllers",
+        default=None,
+        metavar="LIST",
+        help="e.g. arc,ac,rc,io_pd (default arc,ac,rc)",
+    )
+    track.set_defaults(func=_cmd_track)
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser with every subcommand registered."""
     parser = argparse.ArgumentParser(
@@ -260,6 +292,7 @@ def build_parser() -> argparse.ArgumentParser:
     walk.set_defaults(func=_cmd_walk)
     _add_experiments(sub)
     _add_certify(sub)
+    _add_track(sub)
     return parser
 
 

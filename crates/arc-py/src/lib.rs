@@ -16,6 +16,7 @@ pub mod robot;
 pub mod serialize;
 pub mod setup;
 pub mod simulation;
+pub mod tracking;
 pub mod tree;
 
 use numpy::{PyArray1, PyArray2};
@@ -86,6 +87,9 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(biped::mirror, m)?)?;
     m.add_class::<gait::PyGait>()?;
     m.add_class::<robot::PyRobot>()?;
+    m.add_function(wrap_pyfunction!(tracking::track, m)?)?;
+    m.add_function(wrap_pyfunction!(tracking::track_batch, m)?)?;
+    m.add_function(wrap_pyfunction!(tracking::tracking_setup, m)?)?;
     m.add_function(wrap_pyfunction!(setup::paper_setup, m)?)?;
     m.add_function(wrap_pyfunction!(setup::normalize_setup, m)?)?;
     m.add_function(wrap_pyfunction!(setup::setup_schema, m)?)?;

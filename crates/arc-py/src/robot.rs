@@ -86,6 +86,11 @@ pub struct PyRobot {
 }
 
 impl PyRobot {
+    /// The loaded robot.
+    pub(crate) fn core(&self) -> &Robot {
+        &self.robot
+    }
+
     fn with_selection(
         py: Python<'_>,
         robot: Robot,

@@ -26,6 +26,7 @@ pub mod simulation;
 pub mod skeleton;
 pub mod stance_model;
 pub mod timing;
+pub mod tracking;
 mod urdf;
 
 pub use biped::{Biped, NDOF, NPARAMS};

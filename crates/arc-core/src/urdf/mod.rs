@@ -15,6 +15,7 @@ mod pose;
 mod regressor;
 mod robot;
 mod scan;
+mod selected_model;
 mod tree;
 
 pub use error::{At, SourcePosition, UrdfError};
@@ -23,3 +24,4 @@ pub use parameters::{ParameterSelection, UncertainParameter};
 pub use pose::{origin_transform, rpy_rotation};
 pub use regressor::SelectedRegressor;
 pub use robot::{BaseKind, JointLimits, JointType, Robot, RobotJoint, RobotLink};
+pub use selected_model::SelectedModel;

@@ -233,7 +233,7 @@ fn merge_list(base: &[Value], over: &Value, path: &str) -> Result<Value, KeyErro
 }
 
 /// A deserialization error of the merged tree, at its key path.
-fn from_serde(e: serde_path_to_error::Error<serde_json::Error>) -> KeyError {
+pub(crate) fn from_serde(e: serde_path_to_error::Error<serde_json::Error>) -> KeyError {
     let path = match e.path().to_string() {
         p if p == "." => String::new(),
         p => p,
