@@ -32,6 +32,7 @@ from arcbiped.simulation import (
     simulate,
     simulate_many,
 )
+from arcbiped.tracking import TrackingResult, track, track_many
 
 __all__ = [
     "CASES",
@@ -52,6 +53,7 @@ __all__ = [
     "SimulationResult",
     "SimulationSetup",
     "StepRecord",
+    "TrackingResult",
     "TypeMismatchError",
     "UrdfError",
     "__version__",
@@ -62,4 +64,6 @@ __all__ = [
     "scan_gains",
     "simulate",
     "simulate_many",
+    "track",
+    "track_many",
 ]

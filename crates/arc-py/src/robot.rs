@@ -83,6 +83,9 @@ pub struct PyRobot {
     regressor: SelectedRegressor,
     ws: Workspace,
     matrix: DMatrix<f64>,
+    /// Scratch Y (n × p) and f0 (n) of [`Self::regressor`], sized for the selection.
+    y: DMatrix<f64>,
+    f0: DVector<f64>,
 }
 
 impl PyRobot {
@@ -99,6 +102,8 @@ impl PyRobot {
         let selection = robot.select_parameters(choices).or_raise(py)?;
         let n = robot.ndof();
         Ok(Self {
+            y: DMatrix::zeros(n, selection.names.len()),
+            f0: DVector::zeros(n),
             regressor: SelectedRegressor::new(robot.model(), &selection),
             ws: Workspace::new(robot.model()),
             matrix: DMatrix::zeros(n, n),
@@ -413,9 +418,6 @@ impl PyRobot {
     ) -> PyResult<MatrixAndVector<'py>> {
         let (q, qd) = (self.read(py, "q", q)?, self.read(py, "qd", qd)?);
         let (qdr, qddr) = (self.read(py, "qdr", qdr)?, self.read(py, "qddr", qddr)?);
-        let n = self.robot.ndof();
-        let mut y = DMatrix::zeros(n, self.regressor.nparams());
-        let mut f0 = DVector::zeros(n);
         self.regressor
             .regressor_into(
                 self.robot.model(),
@@ -424,13 +426,13 @@ impl PyRobot {
                 &qd,
                 &qdr,
                 &qddr,
-                &mut y,
-                &mut f0,
+                &mut self.y,
+                &mut self.f0,
             )
             .or_raise(py)?;
         Ok((
-            conv::matrix_out(py, &y),
-            conv::vector_out(py, f0.as_slice()),
+            conv::matrix_out(py, &self.y),
+            conv::vector_out(py, self.f0.as_slice()),
         ))
     }
 

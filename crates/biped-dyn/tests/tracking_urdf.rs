@@ -79,12 +79,23 @@ fn ac_and_rc_run_and_rc_keeps_its_nominal_estimate() {
 fn sampled_control_records_at_the_control_instants() {
     let r = run(
         "arc",
-        json!({"timing": {"mode": "sampled", "control_period": 0.002}, "record_period": 0.01}),
+        json!({"duration": 0.5, "timing": {"mode": "sampled", "control_period": 2e-4},
+               "record_period": 0.01}),
     );
     assert!(r.completed, "{}", r.message);
-    assert_eq!(r.t.len(), 201);
+    assert_eq!(r.t.len(), 51);
     assert!((r.t[1] - 0.01).abs() < 1e-12);
-    assert!(r.metrics.rms_error_second_half < 0.02, "{:?}", r.metrics);
+    assert!(r.metrics.final_abs_error < 0.02, "{:?}", r.metrics);
+}
+
+#[test]
+fn sampled_control_too_slow_for_the_arm_ends_as_a_failure() {
+    let r = run(
+        "arc",
+        json!({"duration": 0.5, "timing": {"mode": "sampled", "control_period": 0.01}}),
+    );
+    assert!(!r.completed);
+    assert!(!r.message.is_empty());
 }
 
 #[test]

@@ -28,8 +28,14 @@ from matplotlib.patches import Patch
 from arcbiped.plotting.style import TIME_LABEL, figure_legend
 from arcbiped.tracking import TrackingResult
 
-#: One colour per controller, in run order.
+#: One colour and line style per controller, in run order (styles keep coinciding runs, e.g.
+#: ARC and AC inside the boundary layer, visible).
 COLORS = ("C0", "C1", "C2", "C3", "C4", "C5")
+DASHES = ("-", "--", "-.", ":", "-", "--")
+
+
+def _style(k: int) -> dict[str, str]:
+    return {"color": COLORS[k % len(COLORS)], "ls": DASHES[k % len(DASHES)]}
 
 
 def _grid(count: int, title: str) -> tuple[Figure, list[Axes]]:
@@ -48,10 +54,7 @@ def _grid(count: int, title: str) -> tuple[Figure, list[Axes]]:
 
 
 def _controller_handles(runs: Sequence[TrackingResult]) -> list[Artist]:
-    return [
-        Line2D([], [], color=COLORS[k % len(COLORS)], label=r.controller)
-        for k, r in enumerate(runs)
-    ]
+    return [Line2D([], [], **_style(k), label=r.controller) for k, r in enumerate(runs)]
 
 
 def positions_figure(runs: Sequence[TrackingResult]) -> Figure:
@@ -62,7 +65,7 @@ def positions_figure(runs: Sequence[TrackingResult]) -> Figure:
         ax.set_title(first.joint_names[i], fontsize=9)
         ax.plot(first.t, first.q_d[:, i], "k--", lw=1.0)
         for k, r in enumerate(runs):
-            ax.plot(r.t, r.q[:, i], color=COLORS[k % len(COLORS)], lw=0.9)
+            ax.plot(r.t, r.q[:, i], **_style(k), lw=0.9)
     handles = [
         Line2D([], [], color="k", ls="--", label="reference $q_d$"),
         *_controller_handles(runs),
@@ -80,7 +83,7 @@ def error_figure(runs: Sequence[TrackingResult]) -> Figure:
         ax.set_yscale("log")
         for k, r in enumerate(runs):
             e = np.maximum(np.abs(r.error[:, i]), 1e-12)
-            ax.plot(r.t, e, color=COLORS[k % len(COLORS)], lw=0.9)
+            ax.plot(r.t, e, **_style(k), lw=0.9)
     figure_legend(fig, _controller_handles(runs))
     return fig
 
@@ -92,7 +95,7 @@ def torques_figure(runs: Sequence[TrackingResult]) -> Figure:
     for i, ax in enumerate(axes):
         ax.set_title(first.joint_names[i], fontsize=9)
         for k, r in enumerate(runs):
-            ax.plot(r.t, r.u[:, i], color=COLORS[k % len(COLORS)], lw=0.8)
+            ax.plot(r.t, r.u[:, i], **_style(k), lw=0.8)
         limit = first.effort_limits[i]
         if np.isfinite(limit):
             for sign in (-1.0, 1.0):
@@ -116,7 +119,7 @@ def estimates_figure(runs: Sequence[TrackingResult]) -> Figure:
             ax.axhline(edge, color="0.5", ls=":", lw=0.8)
         ax.axhline(first.beta_true[c], color="k", lw=1.2)
         for k, r in enumerate(runs):
-            ax.plot(r.t, r.beta_hat[:, c], color=COLORS[k % len(COLORS)], lw=0.9)
+            ax.plot(r.t, r.beta_hat[:, c], **_style(k), lw=0.9)
         ax.set_ylabel("kg")
     handles: list[Artist] = [
         *_controller_handles(runs),

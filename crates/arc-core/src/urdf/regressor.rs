@@ -1,7 +1,8 @@
 //! The Slotine–Li regressor of a [`ParameterSelection`] through the full regressor:
 //! Y = Y_π P and f0 = Y_π π₀ (docs/model.md §1.4), with Y_π (n × 10·nb) from
 //! [`full_regressor_into`] (body blocks, one structured product per body–ancestor pair) and the
-//! sparse P applied column by column: Y[:, c] = Σ_{terms t of c} Y_π[:, body_t] · π(D_t).
+//! sparse P applied column by column: Y[:, c] = Σ_{terms t of c} Y_π[:, body_t] · π(D_t), over
+//! the non-zero entries of P and π₀ only (listed once, when the regressor is built).
 //!
 //! For choices of whole links this is several times cheaper than carrying p + 1 body-force
 //! columns through the backward pass ([`crate::algorithms::grouped_regressor_into`], which it
@@ -18,8 +19,9 @@ use crate::{DynamicsError, Model, Workspace};
 /// A selection's regressor with its scratch Y_π.
 #[derive(Clone, Debug)]
 pub struct SelectedRegressor {
-    /// (column of Y or `None` for f0, body, π of the direction).
-    terms: Vec<(Option<usize>, usize, [f64; PARAMS_PER_BODY])>,
+    /// The non-zero entries of P and π₀ as (column of Y or `None` for f0, column of Y_π,
+    /// weight), in the order of the grouping's terms (zero weights dropped once, here).
+    entries: Vec<(Option<usize>, usize, f64)>,
     nparams: usize,
     y_full: DMatrix<f64>,
 }
@@ -39,8 +41,18 @@ impl SelectedRegressor {
                 terms.push((None, body, base.to_params()));
             }
         }
+        let entries = terms
+            .into_iter()
+            .flat_map(|(column, body, params)| {
+                params
+                    .into_iter()
+                    .enumerate()
+                    .filter(|(_, w)| *w != 0.0)
+                    .map(move |(k, w)| (column, PARAMS_PER_BODY * body + k, w))
+            })
+            .collect();
         Self {
-            terms,
+            entries,
             nparams: grouping.nparams(),
             y_full: DMatrix::zeros(model.ndof(), PARAMS_PER_BODY * model.nbodies()),
         }
@@ -84,18 +96,13 @@ impl SelectedRegressor {
         y.fill(0.0);
         f0.fill(0.0);
         let full = self.y_full.as_slice();
-        for (column, body, params) in &self.terms {
+        for &(column, source, weight) in &self.entries {
             let out = match column {
                 Some(c) => &mut y.as_mut_slice()[c * n..(c + 1) * n],
                 None => f0.as_mut_slice(),
             };
-            let block = &full[PARAMS_PER_BODY * body * n..PARAMS_PER_BODY * (body + 1) * n];
-            for (k, &weight) in params.iter().enumerate() {
-                if weight != 0.0 {
-                    for (o, v) in out.iter_mut().zip(&block[k * n..(k + 1) * n]) {
-                        *o += weight * v;
-                    }
-                }
+            for (o, v) in out.iter_mut().zip(&full[source * n..(source + 1) * n]) {
+                *o += weight * v;
             }
         }
         Ok(())

@@ -18,6 +18,11 @@ use crate::integrator::{
 };
 use crate::simulation::ControlTiming;
 
+/// Accepted steps allowed within one control period of sampled control: a held torque over a
+/// period is smooth, so more means a diverging loop (a period too long for the robot's fastest
+/// closed-loop rate), which then ends as a failure instead of crawling.
+const MAX_STEPS_PER_PERIOD: u64 = 10_000;
+
 /// Integrator counters of a run (the integrator's `Stats`).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize)]
 pub struct TrackingStats {
@@ -292,7 +297,10 @@ fn sampled(
     let n = problem.ndof();
     let stride = ((setup.record_period / period).round() as u64).max(1);
     let periods = (setup.duration / period).ceil() as u64;
-    let options = IntegrateOptions::new(setup.integrator.method());
+    let options = IntegrateOptions {
+        max_steps: MAX_STEPS_PER_PERIOD,
+        ..IntegrateOptions::new(setup.integrator.method())
+    };
     let mut plant = HeldTorquePlant::new(&problem.plant);
     let mut reference = ReferenceBuffer::new(n);
     let mut state_dot = vec![0.0; x.len() - 2 * n];
