@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from typing import cast
+from typing import Any, cast
 
 import matplotlib
 
@@ -34,7 +34,7 @@ COLORS = ("C0", "C1", "C2", "C3", "C4", "C5")
 DASHES = ("-", "--", "-.", ":", "-", "--")
 
 
-def _style(k: int) -> dict[str, str]:
+def _style(k: int) -> dict[str, Any]:
     return {"color": COLORS[k % len(COLORS)], "ls": DASHES[k % len(DASHES)]}
 
 
