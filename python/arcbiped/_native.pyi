@@ -34,6 +34,9 @@ __all__ = [
     "simulate",
     "simulate_batch",
     "simulate_rapier",
+    "track",
+    "track_batch",
+    "tracking_setup",
 ]
 
 __version__: str
