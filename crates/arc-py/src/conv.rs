@@ -296,8 +296,7 @@ pub fn vector_out<'py>(py: Python<'py>, values: &[f64]) -> Bound<'py, PyArray1<f
     PyArray1::from_slice(py, values)
 }
 
-/// A new C-order (rows × cols) float64 array holding a nalgebra matrix (which is column-major),
-/// written into a fresh numpy array (no intermediate Rust buffer and base object).
+/// A new C-order (rows × cols) float64 array holding a nalgebra matrix (which is column-major).
 #[must_use]
 pub fn matrix_out<'py, R, C, S>(
     py: Python<'py>,
@@ -308,19 +307,6 @@ where
     C: nalgebra::Dim,
     S: nalgebra::RawStorage<f64, R, C>,
 {
-    let (rows, cols) = matrix.shape();
-    let out = PyArray2::<f64>::zeros(py, [rows, cols], false);
-    if let Ok(mut view) = out.try_readwrite() {
-        if let Ok(values) = view.as_slice_mut() {
-            for (i, row) in values.chunks_exact_mut(cols.max(1)).enumerate() {
-                for (j, v) in row.iter_mut().enumerate() {
-                    *v = matrix[(i, j)];
-                }
-            }
-            drop(view);
-            return out;
-        }
-    }
     Array2::from_shape_fn(matrix.shape(), |(i, j)| matrix[(i, j)]).into_pyarray(py)
 }
 
