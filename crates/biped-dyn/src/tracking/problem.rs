@@ -79,9 +79,9 @@ impl TrackingProblem {
             let hi = entry.max.unwrap_or(d[1]);
             let truth = entry.true_value.unwrap_or(d[2]);
             let init = entry.initial.unwrap_or(selection.nominal[i]);
-            if !(lo < hi) {
+            if lo >= hi {
                 return Err(KeyError::range(
-                    &format!("uncertain[{i}].max"),
+                    format!("uncertain[{i}].max"),
                     &format!("above min = {lo}"),
                     hi,
                 )
@@ -90,7 +90,7 @@ impl TrackingProblem {
             for (key, v) in [("true_value", truth), ("initial", init)] {
                 if !(lo..=hi).contains(&v) {
                     return Err(KeyError::range(
-                        &format!("uncertain[{i}].{key}"),
+                        format!("uncertain[{i}].{key}"),
                         &format!("inside the box [min, max] = [{lo}, {hi}]"),
                         v,
                     )
@@ -194,13 +194,13 @@ fn choices(
     let mut choices = Vec::new();
     let mut defaults = Vec::new();
     for (i, entry) in setup.uncertain.iter().enumerate() {
-        let moving = robot.links().iter().filter(|l| l.body.is_some());
+        let mut moving = robot.links().iter().filter(|l| l.body.is_some());
         let link = match (&entry.link, entry.kind) {
             (Some(name), _) => Some(robot.link(name)?),
-            (None, UncertainKind::Payload) => moving.last(),
-            (None, UncertainKind::Mass) => moving
-                .filter(|l| l.inertia.is_some_and(|m| m.mass > 0.0))
-                .last(),
+            (None, UncertainKind::Payload) => moving.next_back(),
+            (None, UncertainKind::Mass) => {
+                moving.rfind(|l| l.inertia.is_some_and(|m| m.mass > 0.0))
+            }
         }
         .ok_or_else(|| {
             KeyError::new(

@@ -70,7 +70,7 @@ impl JointReference {
                     let room = (c - l.lower).min(l.upper - c);
                     if room <= 0.0 {
                         return Err(KeyError::range(
-                            &format!("reference.center[{j}]"),
+                            format!("reference.center[{j}]"),
                             &format!(
                                 "strictly inside the joint limits [{}, {}]",
                                 l.lower, l.upper
@@ -87,7 +87,10 @@ impl JointReference {
                 })
             }
             TrackingReference::Samples { t, q, qd, qdd } => {
-                if t[0] != 0.0 || t.windows(2).any(|w| !(w[1] > w[0])) {
+                if t[0] != 0.0
+                    || t.windows(2)
+                        .any(|w| w[1].partial_cmp(&w[0]) != Some(std::cmp::Ordering::Greater))
+                {
                     return Err(KeyError::new(
                         "reference.t",
                         KeyProblem::Invalid,
