@@ -62,6 +62,9 @@ PYTHON_NAMES = {
     "scan_gains",
     "simulate",
     "simulate_many",
+    "TrackingResult",
+    "track",
+    "track_many",
 }
 
 
