@@ -52,6 +52,7 @@ from arcbiped.simulation import (
     simulate,
     simulate_many,
 )
+from arcbiped.tracking import TrackingResult, track, track_many
 
 __all__ = [
     "CASES",
@@ -85,6 +86,7 @@ __all__ = [
     "SimulationSetup",
     "SimulationSpec",
     "StepRecord",
+    "TrackingResult",
     "TypeMismatchError",
     "UncertaintySpec",
     "UrdfError",
@@ -96,4 +98,6 @@ __all__ = [
     "scan_gains",
     "simulate",
     "simulate_many",
+    "track",
+    "track_many",
 ]
