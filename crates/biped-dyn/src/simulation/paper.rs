@@ -20,7 +20,9 @@ const BETA_MAX: [f64; 3] = [3.4, 2.3, 16.8];
 const BETA_HAT0: [f64; 3] = [2.7, 2.1, 10.8];
 /// K_ξ of the adaptive baseline (Case 2): 60 I, the ARC linear gain K_ξ + K_s inside the
 /// boundary layer (docs/model.md §4.4).
-const ADAPTIVE_K_XI: f64 = 60.0;
+pub const ADAPTIVE_K_XI: f64 = 60.0;
+/// K_p and K_d of the IO-PD baseline (Case 1): 100 and 20, poles −10, −10 (docs/model.md §4.4).
+pub const PD_GAINS: (f64, f64) = (100.0, 20.0);
 
 /// The paper's scalar gains (docs/model.md §4.2): A_c = 0, B_c = 100 I, C_c = I, D_c = 20 I,
 /// K_ξ = 40 I, K_s = 20 I, φ = 30, ε1 = 1, ε2 = 0.5, Γ = 40 I, ε_β = 0.01, h_f = 30.
@@ -59,8 +61,8 @@ impl ControllerSpec {
         Self {
             case,
             gains,
-            kp: 100.0,
-            kd: 20.0,
+            kp: PD_GAINS.0,
+            kd: PD_GAINS.1,
             torque_limit: None,
         }
     }

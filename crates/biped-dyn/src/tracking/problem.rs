@@ -4,7 +4,7 @@
 
 use arc_core::Model;
 use arc_core::control::{
-    AdaptiveControl, AdaptiveRobustControl, ArcGains, Controller, IoPd, RobustControl,
+    AdaptiveControl, AdaptiveRobustControl, ArcGains, Controller, IoPd, RobustControl, ScalarGains,
 };
 use arc_core::urdf::{BaseKind, ParameterSelection, Robot, SelectedModel, UncertainParameter};
 use nalgebra::{DMatrix, DVector, Vector3};
@@ -142,25 +142,29 @@ impl TrackingProblem {
     #[must_use]
     pub fn arc_gains(&self) -> ArcGains {
         let g = &self.setup.gains;
-        let (n, p) = (self.ndof(), self.nparams());
-        let eye = |k: usize, s: f64| DMatrix::identity(k, k) * s;
-        ArcGains {
-            a_c: DMatrix::zeros(n, n),
-            b_c: eye(n, g.b_c),
-            c_c: eye(n, 1.0),
-            d_c: eye(n, g.d_c),
-            k_xi: eye(n, g.k_xi),
-            k_s: eye(n, g.k_s),
+        let scalars = ScalarGains {
+            a_c: 0.0,
+            b_c: g.b_c,
+            c_c: 1.0,
+            d_c: g.d_c,
+            k_xi: g.k_xi,
+            k_s: g.k_s,
             phi: g.phi,
             eps1: g.eps1,
             eps2: g.eps2,
-            gamma: eye(p, g.gamma),
-            beta_min: DVector::from_column_slice(&self.beta_min),
-            beta_max: DVector::from_column_slice(&self.beta_max),
-            eps_beta: DVector::from_column_slice(&self.eps_beta),
+            gamma: g.gamma,
+            eps_beta: g.eps_beta,
             h_f: g.h_f,
-            beta_hat0: DVector::from_column_slice(&self.beta_hat0),
-        }
+        };
+        let mut gains = ArcGains::from_scalars(
+            self.ndof(),
+            &scalars,
+            &self.beta_min,
+            &self.beta_max,
+            &self.beta_hat0,
+        );
+        gains.eps_beta = DVector::from_column_slice(&self.eps_beta);
+        gains
     }
 
     /// The controller of the setup's case over a fresh copy of the controller's model.

@@ -6,7 +6,7 @@
 //! sampled mode does. Rows are recorded every `record_period` (in sampled mode at the control
 //! instants nearest to it); u and β̂ of a row are the controller's at that row's state.
 
-use arc_core::control::Controller;
+use arc_core::control::{Controller, SampleSpec};
 use serde::Serialize;
 
 use super::closed_loop::{HeldTorquePlant, ReferenceBuffer, TrackingLoop};
@@ -16,7 +16,6 @@ use super::problem::TrackingProblem;
 use crate::integrator::{
     IntegrateOptions, Outcome, Recorder, Sampling, Stats, integrate_until, integrate_until_observed,
 };
-use crate::simulation::ControlTiming;
 
 /// Accepted steps allowed within one control period of sampled control: a held torque over a
 /// period is smooth, so more means a diverging loop (a period too long for the robot's fastest
@@ -194,14 +193,19 @@ pub fn track(problem: &TrackingProblem) -> Result<TrackingResult, TrackingError>
         )?;
     }
     let mut rows = Rows::new(n, p);
-    let (stats, failure, timing) = match setup.timing {
-        ControlTiming::Continuous => {
+    let (stats, failure, timing) = match setup.timing.sample_spec() {
+        None => {
             let (stats, failure) = continuous(problem, controller.as_mut(), &x0, &mut rows)?;
             (stats, failure, "continuous".to_owned())
         }
-        ControlTiming::Sampled { period } => {
-            let (stats, failure) = sampled(problem, controller.as_mut(), x0, period, &mut rows)?;
-            (stats, failure, format!("sampled T={period:e} s"))
+        Some(spec) => {
+            let (stats, failure) = sampled(problem, controller.as_mut(), x0, spec, &mut rows)?;
+            let name = spec.discretization.name();
+            (
+                stats,
+                failure,
+                format!("sampled T={:e} s, {name}", spec.period),
+            )
         }
     };
     let metrics = TrackingMetrics::new(problem, &rows.t, &rows.q, &rows.q_d, &rows.u, &rows.used);
@@ -290,10 +294,11 @@ fn sampled(
     problem: &TrackingProblem,
     controller: &mut dyn Controller,
     mut x: Vec<f64>,
-    period: f64,
+    spec: SampleSpec,
     rows: &mut Rows,
 ) -> Result<(Stats, Option<String>), TrackingError> {
     let setup = &problem.setup;
+    let period = spec.period;
     let n = problem.ndof();
     let stride = ((setup.record_period / period).round() as u64).max(1);
     let periods = (setup.duration / period).ceil() as u64;
@@ -309,11 +314,12 @@ fn sampled(
         let t = (period * k as f64).min(setup.duration);
         reference.load(&problem.reference, t);
         let (plant_state, state) = x.split_at(2 * n);
-        if let Err(e) = controller.torque(
+        if let Err(e) = controller.sample(
             t,
             &plant_state[..n],
             &plant_state[n..],
             &reference.view(),
+            spec,
             state,
             &mut plant.u,
             &mut state_dot,

@@ -20,6 +20,7 @@ use serde::{Deserialize, Serialize};
 use serde_json::Value;
 
 use crate::simulation::key_error::{KeyError, check_range};
+use crate::simulation::paper::{ADAPTIVE_K_XI, PAPER_SCALAR_GAINS, PD_GAINS};
 use crate::simulation::setup_tree::from_serde;
 use crate::simulation::{ControlTiming, IntegratorChoice};
 
@@ -138,20 +139,21 @@ pub struct TrackingGains {
 
 impl Default for TrackingGains {
     fn default() -> Self {
+        let g = PAPER_SCALAR_GAINS;
         Self {
-            k_xi: 40.0,
-            ac_k_xi: 60.0,
-            k_s: 20.0,
-            b_c: 100.0,
-            d_c: 20.0,
-            phi: 30.0,
-            eps1: 1.0,
-            eps2: 0.5,
-            gamma: 40.0,
-            eps_beta: 0.01,
-            h_f: 30.0,
-            kp: 100.0,
-            kd: 20.0,
+            k_xi: g.k_xi,
+            ac_k_xi: ADAPTIVE_K_XI,
+            k_s: g.k_s,
+            b_c: g.b_c,
+            d_c: g.d_c,
+            phi: g.phi,
+            eps1: g.eps1,
+            eps2: g.eps2,
+            gamma: g.gamma,
+            eps_beta: g.eps_beta,
+            h_f: g.h_f,
+            kp: PD_GAINS.0,
+            kd: PD_GAINS.1,
         }
     }
 }
@@ -314,8 +316,23 @@ impl TrackingSetup {
             }
             IntegratorChoice::Rk4 { dt } => check_range("integrator.dt", dt, dt > 0.0, POSITIVE)?,
         }
-        if let ControlTiming::Sampled { period } = self.timing {
+        if let ControlTiming::Sampled {
+            period,
+            computation_delay,
+            prediction_scale,
+            ..
+        } = self.timing
+        {
             check_range("timing.control_period", period, period > 0.0, POSITIVE)?;
+            let k = prediction_scale;
+            check_range("timing.prediction_scale", k, k > 0.0, POSITIVE)?;
+            if computation_delay {
+                return Err(KeyError::new(
+                    "timing.computation_delay",
+                    crate::simulation::KeyProblem::Invalid,
+                    "tracking has no computation delay: expected false, got true",
+                ));
+            }
         }
         if self.uncertain.is_empty() && self.controller != TrackingCase::IoPd {
             return Err(KeyError::new(
