@@ -183,7 +183,7 @@ class SimulationSetup(Setup):
 def paper_setup(case: ControllerCase = "arc") -> SimulationSetup:
     """The paper's Section V for ``case`` (Rust ``Setup::paper``): true masses [0.4, 0.8, 4.8]
     kg, the gains of the paper (K_ξ = 60 I for "ac"), the baseline f̃, no noise, 3 steps from
-    0.2 rad / 0.3 rad/s initial errors at s0 = 0.15, DOPRI5 rtol 1e-8 / atol 1e-10.
+    0.2 rad / 0.3 rad/s initial errors at s0 = 0.15, RADAU5 rtol 1e-8 / atol 1e-10.
 
     :raises InvalidParameterError: for an unknown case.
     """

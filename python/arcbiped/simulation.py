@@ -186,6 +186,12 @@ class IntegratorStats:
     rhs_evals: int
     #: Event-function evaluations.
     event_evals: int
+    #: Jacobian evaluations (RADAU5; each costs 30 rhs evaluations, counted in ``rhs_evals``).
+    jac_evals: int
+    #: LU factorisations of the iteration matrices (RADAU5: one real and one complex each).
+    lu_decomps: int
+    #: Solves with a factorised iteration matrix (RADAU5).
+    linear_solves: int
 
 
 @dataclass(frozen=True)
@@ -207,7 +213,7 @@ class SimulationResult:
     steps: list[StepRecord]
     #: How the run ended.
     outcome: Outcome
-    #: The integrator and tolerance, e.g. "DOPRI5 rtol=1e-8 atol=1e-10".
+    #: The integrator and tolerance, e.g. "RADAU5 rtol=1e-8 atol=1e-10".
     integrator: str
     #: Integrator statistics.
     stats: IntegratorStats
@@ -256,6 +262,9 @@ class SimulationResult:
                 rejected=int(stats["rejected"]),
                 rhs_evals=int(stats["rhs_evals"]),
                 event_evals=int(stats["event_evals"]),
+                jac_evals=int(stats["jac_evals"]),
+                lu_decomps=int(stats["lu_decomps"]),
+                linear_solves=int(stats["linear_solves"]),
             ),
             setup=setup,
             metrics=dict(d["metrics"]),
@@ -374,9 +383,9 @@ def simulate(
     :param setup: the experiment (None: :func:`~arcbiped.config.paper_setup` ``("arc")``).
     :param steps: overrides ``setup.simulation.steps``.
     :param case: overrides the controller case (keeping the setup's gains).
-    :param plant: ``"biped-dyn"`` (arcbiped's hybrid model: exact impact map, DOPRI5) or
-        ``"rapier"`` (the independent rapier plant: free root, contact impacts, a held
-        stance foot; the controller still uses arcbiped's own model).
+    :param plant: ``"biped-dyn"`` (arcbiped's hybrid model: exact impact map, the setup's
+        integrator) or ``"rapier"`` (the independent rapier plant: free root, contact
+        impacts, a held stance foot; the controller still uses arcbiped's own model).
     :param rapier_dt: rapier's step and the control period there (s); the paper's gains need
         ≤ 2e-5 s for an impact close to the rigid map (at 5e-5 it still walks, with
         post-impact rates off by up to 4 rad/s; at 1e-4 it fails, as on the ideal plant).

@@ -98,6 +98,9 @@ fn result_dict(py: Python<'_>, r: SimulationResult) -> PyResult<Bound<'_, PyDict
     stats.set_item("rejected", r.stats.rejected)?;
     stats.set_item("rhs_evals", r.stats.rhs_evals)?;
     stats.set_item("event_evals", r.stats.event_evals)?;
+    stats.set_item("jac_evals", r.stats.jac_evals)?;
+    stats.set_item("lu_decomps", r.stats.lu_decomps)?;
+    stats.set_item("linear_solves", r.stats.linear_solves)?;
     d.set_item("stats", stats)?;
     d.set_item("integrator", r.integrator.as_str())?;
     let side: Vec<i8> = r.side.iter().map(|s| side_code(*s)).collect();

@@ -3,7 +3,7 @@
 //!
 //! - [`Biped`]: dynamics of one stance side (M, C, G, regressor, swing foot), [`batch`] for N
 //!   states in parallel, [`to_urdf`] for other tools.
-//! - [`integrator`]: ODE integrators (RK4, DOPRI5 with dense output), event location and the
+//! - [`integrator`]: ODE integrators (RK4, DOPRI5, RADAU5 with dense output), event location and the
 //!   `integrate_until` driver that runs the closed loop's continuous phases.
 //! - [`impact`], [`relabel`]: the rigid plastic touchdown impact on the 12-DOF extended model
 //!   and the stance/swing relabeling (docs/model.md §2.2).

@@ -43,7 +43,8 @@ __all__ = [
 
 #: A metric "has converged" when refining the integrator moves it by at most this (absolute,
 #: in the metric's units: rad, s, N·m, kg). The measured changes are far smaller (≈1e-9 at
-#: DOPRI5 rtol 1e-8 against 1e-9, docs/work-precision.md); this bound flags a real problem.
+#: DOPRI5 rtol 1e-8 against 1e-9, ≈1e-7 at RADAU5 rtol 1e-8 against 1e-9,
+#: docs/work-precision.md); this bound flags a real problem.
 CONVERGENCE_TOLERANCE = 1e-6
 
 
@@ -82,8 +83,9 @@ class ExperimentConfig:
         self, setups: Sequence[SimulationSetup], check: SimulationSetup, label: str
     ) -> tuple[list[SimulationResult], SimulationResult | None]:
         """Runs ``setups`` and, with ``convergence_check``, ``check`` once more refined: a
-        tenth of the DOPRI5 tolerance (half the RK4 step) on biped-dyn, half of ``rapier_dt``
-        on rapier. Returns the results and the refined run (None without the check)."""
+        tenth of the RADAU5 or DOPRI5 tolerance (half the RK4 step) on biped-dyn, half of
+        ``rapier_dt`` on rapier. Returns the results and the refined run (None without the
+        check)."""
         if not self.convergence_check:
             return self.run(setups, label), None
         if self.plant == "rapier":

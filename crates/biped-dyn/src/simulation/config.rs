@@ -10,7 +10,7 @@ use crate::gait::Gait;
 use crate::integrator::{Dopri5Options, Method, Radau5Options};
 
 /// The integrator of the continuous phases (the result states it; see docs/work-precision.md).
-/// Serde form: a table tagged by `method` (`"dopri5"`, `"rk4"`); a new variant is one more
+/// Serde form: a table tagged by `method` (`"dopri5"`, `"rk4"`, `"radau5"`); a new variant is one more
 /// arm here, in [`Self::method`], [`Self::describe`] and [`Self::refined`].
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(tag = "method", rename_all = "lowercase", deny_unknown_fields)]
@@ -37,9 +37,12 @@ pub enum IntegratorChoice {
     },
 }
 
+/// RADAU5 at rtol 1e-8, atol 1e-10: on the paper's runs every metric within 1e-6 of a DOPRI5
+/// rtol 1e-11 reference at an eleventh of DOPRI5's evaluations at the same tolerance
+/// (docs/work-precision.md, "RADAU5 as the default").
 impl Default for IntegratorChoice {
     fn default() -> Self {
-        IntegratorChoice::Dopri5 {
+        IntegratorChoice::Radau5 {
             rtol: 1e-8,
             atol: 1e-10,
         }

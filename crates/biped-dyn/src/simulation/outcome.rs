@@ -176,7 +176,7 @@ pub struct SimulationResult {
     pub outcome: Outcome,
     /// Integrator statistics summed over all phases.
     pub stats: Stats,
-    /// The integrator and tolerance used, e.g. "DOPRI5 rtol=1e-8 atol=1e-10".
+    /// The integrator and tolerance used, e.g. "RADAU5 rtol=1e-8 atol=1e-10".
     pub integrator: String,
 }
 

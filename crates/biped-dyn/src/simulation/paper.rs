@@ -3,7 +3,7 @@
 //! PD gains 100 / 20 (poles −10, −10), the baseline f̃, and everything else at its type's
 //! default (robot [`BipedParams::paper`], gait [`NominalGaitSpec::default`],
 //! simulation [`SimulationConfig::default`]: 3 steps from 0.2 rad / 0.3 rad/s at s0 = 0.15,
-//! DOPRI5 rtol 1e-8 / atol 1e-10).
+//! RADAU5 rtol 1e-8 / atol 1e-10).
 
 use arc_core::control::ArcGains;
 
