@@ -10,6 +10,7 @@ tables (docs/work-precision.md holds a copy) with rhs evaluations, Jacobians, LU
 factorisations, linear solves and wall time.
 
     PYTHONPATH=python python bench/work_precision_closed_loop.py [--runs paper3 paper50 noisy]
+        [--reference-rtol 1e-11] [--dopri5 1e-6 1e-8 1e-10] [--radau5 1e-6 1e-7 1e-8 1e-9 1e-10]
 """
 
 from __future__ import annotations
@@ -31,17 +32,10 @@ from arcbiped.sweep.sampling import build_plan, to_setup
 from arcbiped.sweep.spec import load_spec
 
 ROOT = Path(__file__).resolve().parent.parent
-REFERENCE = Dopri5(rtol=1e-11, atol=1e-13)
-METHODS: list[Dopri5 | Radau5] = [
-    Dopri5(rtol=1e-6, atol=1e-8),
-    Dopri5(rtol=1e-8, atol=1e-10),
-    Dopri5(rtol=1e-10, atol=1e-12),
-    Radau5(rtol=1e-6, atol=1e-8),
-    Radau5(rtol=1e-7, atol=1e-9),
-    Radau5(rtol=1e-8, atol=1e-10),
-    Radau5(rtol=1e-9, atol=1e-11),
-    Radau5(rtol=1e-10, atol=1e-12),
-]
+#: The reference and the compared settings (rtol; atol = rtol / 100), overridable per call.
+REFERENCE_RTOL = 1e-11
+DOPRI5_RTOLS = [1e-6, 1e-8, 1e-10]
+RADAU5_RTOLS = [1e-6, 1e-7, 1e-8, 1e-9, 1e-10]
 #: Every metric within this of the reference is "the accuracy users need" (issue 12).
 TARGET = 1e-6
 
@@ -100,13 +94,13 @@ def describe(i: Dopri5 | Radau5) -> str:
     return f"{type(i).__name__.upper()} | rtol {i.rtol:g}"
 
 
-def table(name: str, title: str) -> str:
+def table(name: str, title: str, reference: Dopri5, methods: list[Dopri5 | Radau5]) -> str:
     base = RUNS[name][1]()
-    ref = simulate(with_integrator(base, REFERENCE))
+    ref = simulate(with_integrator(base, reference))
     lines = [
         f"### {title} ({len(ref.steps)} steps, {ref.outcome.kind})",
         "",
-        f"Reference {describe(REFERENCE)}: {ref.stats.rhs_evals} rhs evaluations, "
+        f"Reference {describe(reference)}: {ref.stats.rhs_evals} rhs evaluations, "
         f"{ref.wall_time:.2f} s.",
         "",
         "| method | setting | rhs evals | Jacobians | LU | solves | accepted | rejected "
@@ -114,7 +108,7 @@ def table(name: str, title: str) -> str:
         "| within 1e-6 |",
         "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|",
     ]
-    for integrator in METHODS:
+    for integrator in methods:
         r = simulate(with_integrator(base, integrator))
         e = errors(r, ref)
         s = r.stats
@@ -132,9 +126,15 @@ def table(name: str, title: str) -> str:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--runs", nargs="+", choices=list(RUNS), default=list(RUNS))
+    parser.add_argument("--reference-rtol", type=float, default=REFERENCE_RTOL)
+    parser.add_argument("--dopri5", type=float, nargs="*", default=DOPRI5_RTOLS)
+    parser.add_argument("--radau5", type=float, nargs="*", default=RADAU5_RTOLS)
     args = parser.parse_args()
+    reference = Dopri5(rtol=args.reference_rtol, atol=args.reference_rtol / 100)
+    methods: list[Dopri5 | Radau5] = [Dopri5(rtol=r, atol=r / 100) for r in args.dopri5]
+    methods += [Radau5(rtol=r, atol=r / 100) for r in args.radau5]
     for name in args.runs:
-        print(table(name, RUNS[name][0]), end="\n\n", flush=True)
+        print(table(name, RUNS[name][0], reference, methods), end="\n\n", flush=True)
 
 
 if __name__ == "__main__":

@@ -21,7 +21,7 @@ from arcbiped.experiments.walk import walk_setup, world_skeletons
 #: Computed torque on the exact model from the reference: the steps last T_s up to the
 #: touchdown location tolerance; 1 % is the acceptance bound.
 STEP_DURATION_RTOL = 0.01
-#: Exact-model tracking from zero error: the error is integrator round-off (DOPRI5 1e-8).
+#: Exact-model tracking from zero error: the error is integrator round-off (RADAU5 1e-8).
 CT_TRACKING_TOL = 1e-6
 
 
@@ -41,7 +41,7 @@ def test_computed_torque_walks_three_steps(ct_walk: arcbiped.SimulationResult) -
     assert err < CT_TRACKING_TOL, err
     assert [s.side for s in r.steps] == ["left", "right", "left"]
     assert all(s.impulse[2] > 0 and s.old_foot_vertical_velocity >= 0 for s in r.steps)
-    assert r.integrator.startswith("DOPRI5")
+    assert r.integrator.startswith("RADAU5")
     assert r.stats.accepted > 0
     print(f"CT durations {r.step_durations}, max |q - q_d| {err:.2e}, wall {r.wall_time:.3f} s")
 
