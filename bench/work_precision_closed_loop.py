@@ -4,10 +4,11 @@ For each run (the paper's 3-step ARC run, the 50-step run, one sampled run of
 ``examples/sweeps/paper_robustness.toml``'s ARC cell: sampled masses, square-wave disturbance,
 friction, initial errors and 1 kHz zero-order-held sensor noise) every method is compared with a
 tight reference (DOPRI5 rtol 1e-11, atol 1e-13) in every metric: impact times (s), the
-per-step ‖e‖∞ just before each touchdown (rad), the per-step peak |u| of every joint (N·m, over
-every accepted integrator step), and β̂ at every impact and at the end (kg). Printed as Markdown
-tables (docs/work-precision.md holds a copy) with rhs evaluations, Jacobians, LU
-factorisations, linear solves and wall time.
+per-step ‖e‖∞ just before each touchdown (rad), the run's peak |u| (N·m), β̂ at every impact
+and at the end (kg) — "within 1e-6" judges these — and the per-step peak |u| of every joint
+(N·m), which is taken at the accepted integrator steps and the 1 ms rows and so depends on the
+step grid (shown apart). Printed as Markdown tables (docs/work-precision.md holds a copy) with
+rhs evaluations, Jacobians, LU factorisations, linear solves and wall time.
 
     PYTHONPATH=python python bench/work_precision_closed_loop.py [--runs paper3 paper50 noisy]
         [--reference-rtol 1e-11] [--dopri5 1e-6 1e-8 1e-10] [--radau5 1e-6 1e-7 1e-8 1e-9 1e-10]
@@ -70,7 +71,7 @@ def with_integrator(setup: SimulationSetup, integrator: Dopri5 | Radau5) -> Simu
 def errors(run: SimulationResult, ref: SimulationResult) -> dict[str, float]:
     """Max |run − ref| per metric group (inf when the runs completed different steps)."""
     if len(run.steps) != len(ref.steps) or run.outcome.kind != ref.outcome.kind:
-        return dict.fromkeys(("impact", "e_end", "u_peak", "beta"), math.inf)
+        return dict.fromkeys(("impact", "e_end", "u_peak", "beta", "u_peak_steps"), math.inf)
 
     def diff(a: np.ndarray, b: np.ndarray) -> float:
         return float(np.max(np.abs(np.asarray(a) - np.asarray(b)), initial=0.0))
@@ -85,8 +86,9 @@ def errors(run: SimulationResult, ref: SimulationResult) -> dict[str, float]:
     return {
         "impact": diff(run.impact_times, ref.impact_times),
         "e_end": diff(per_step(run, "final_error_inf"), per_step(ref, "final_error_inf")),
-        "u_peak": diff(per_step(run, "u_peak"), per_step(ref, "u_peak")),
+        "u_peak": abs(max(run.metrics["u_peak"]) - max(ref.metrics["u_peak"])),
         "beta": beta,
+        "u_peak_steps": diff(per_step(run, "u_peak"), per_step(ref, "u_peak")),
     }
 
 
@@ -104,20 +106,20 @@ def table(name: str, title: str, reference: Dopri5, methods: list[Dopri5 | Radau
         f"{ref.wall_time:.2f} s.",
         "",
         "| method | setting | rhs evals | Jacobians | LU | solves | accepted | rejected "
-        "| max ΔT_k [s] | max Δ‖e‖∞ [rad] | max Δu_peak [N·m] | max Δβ̂ [kg] | wall [s] "
-        "| within 1e-6 |",
-        "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|",
+        "| max ΔT_k [s] | max Δ‖e‖∞ [rad] | Δ u_peak [N·m] | max Δβ̂ [kg] "
+        "| max Δ per-step u_peak [N·m] | wall [s] | within 1e-6 |",
+        "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|",
     ]
     for integrator in methods:
         r = simulate(with_integrator(base, integrator))
         e = errors(r, ref)
         s = r.stats
-        ok = "yes" if max(e.values()) <= TARGET else "no"
+        ok = "yes" if max(v for k, v in e.items() if k != "u_peak_steps") <= TARGET else "no"
         lines.append(
             f"| {describe(integrator)} | {s.rhs_evals} | {s.jac_evals} | {s.lu_decomps} "
             f"| {s.linear_solves} | {s.accepted} | {s.rejected} | {e['impact']:.2e} "
-            f"| {e['e_end']:.2e} | {e['u_peak']:.2e} | {e['beta']:.2e} | {r.wall_time:.3f} "
-            f"| {ok} |"
+            f"| {e['e_end']:.2e} | {e['u_peak']:.2e} | {e['beta']:.2e} "
+            f"| {e['u_peak_steps']:.2e} | {r.wall_time:.3f} | {ok} |"
         )
         print(lines[-1], file=sys.stderr, flush=True)
     return "\n".join(lines)

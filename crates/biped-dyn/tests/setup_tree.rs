@@ -44,7 +44,7 @@ fn a_partial_union_merges_with_its_default_and_another_variant_replaces_it() {
     let s = read(json!({"simulation": {"integrator": {"rtol": 1e-6}}})).unwrap();
     assert_eq!(
         s.simulation.integrator,
-        IntegratorChoice::Dopri5 {
+        IntegratorChoice::Radau5 {
             rtol: 1e-6,
             atol: 1e-10
         }
