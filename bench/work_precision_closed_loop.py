@@ -102,7 +102,7 @@ def table(name: str, title: str, reference: Dopri5, methods: list[Dopri5 | Radau
     lines = [
         f"### {title} ({len(ref.steps)} steps, {ref.outcome.kind})",
         "",
-        f"Reference {describe(reference)}: {ref.stats.rhs_evals} rhs evaluations, "
+        f"Reference DOPRI5 rtol {reference.rtol:g}: {ref.stats.rhs_evals} rhs evaluations, "
         f"{ref.wall_time:.2f} s.",
         "",
         "| method | setting | rhs evals | Jacobians | LU | solves | accepted | rejected "
