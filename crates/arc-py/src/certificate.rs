@@ -7,6 +7,7 @@
 //! JSON text. A panic inside the core is caught and raised as `ArcError`.
 
 use arc_core::stability::{SearchSpace, StabilityError};
+use biped_dyn::cancel::CancelToken;
 use biped_dyn::certificate::report::gain_scan_markdown;
 use biped_dyn::certificate::{
     Certificate, CertificateError, CertificateOptions, LyapunovTrace, analyze, certifiable,
@@ -20,6 +21,7 @@ use pyo3::types::PyDict;
 use crate::errors::{
     ErrorKind, Panic, catch_panic, dynamics_kind, gait_kind, new_err, setup_err, setup_kind,
 };
+use crate::interrupt::detach_interruptible;
 use crate::serialize::to_python;
 use crate::tree::{read_setup_py, to_py, to_value};
 
@@ -103,8 +105,8 @@ fn certifiable_setup(setup: &Bound<'_, PyAny>) -> PyResult<Setup> {
 }
 
 /// Runs the setup; a run that completed no step cannot be certified.
-fn run_with_steps(s: &Setup) -> Result<SimulationResult, Failure> {
-    let r = s.run()?;
+fn run_with_steps(s: &Setup, cancel: CancelToken) -> Result<SimulationResult, Failure> {
+    let r = s.run_cancellable(cancel)?;
     if r.steps.is_empty() {
         let why = match &r.outcome {
             biped_dyn::simulation::Outcome::Completed => "no step was requested".to_owned(),
@@ -183,9 +185,9 @@ pub fn certify<'py>(
     let py = setup.py();
     let s = certifiable_setup(setup)?;
     let opts = read_options(py, options)?;
-    let out = py.detach(|| {
+    let out = detach_interruptible(py, |cancel| {
         guarded(|| {
-            let r = run_with_steps(&s)?;
+            let r = run_with_steps(&s, cancel)?;
             let analysis = analyze(&s, &r, &opts)?;
             let cert = certify_analysis(&s, &r, &analysis, &opts)?;
             let traces = [
@@ -194,7 +196,7 @@ pub fn certify<'py>(
             ];
             Ok((cert, traces))
         })
-    });
+    })?;
     match out {
         Ok((cert, traces)) => certificate_dict(py, &cert, &traces),
         Err(f) => Err(failure_err(py, &f)),
@@ -227,14 +229,14 @@ pub fn scan_gains<'py>(
     let k_xis = read_grid_py("k_xis", k_xis)?;
     let opts = read_options(py, options)?;
     let search: SearchSpace = opts.search.clone();
-    let out = py.detach(|| {
+    let out = detach_interruptible(py, |cancel| {
         guarded(|| {
-            let r = run_with_steps(&s)?;
+            let r = run_with_steps(&s, cancel)?;
             let analysis = analyze(&s, &r, &opts)?;
             let points = core_scan(&analysis, &s.controller.gains, &omegas, &k_xis, &search)?;
             Ok((r.outcome.name().to_owned(), r.steps.len(), points))
         })
-    });
+    })?;
     match out {
         Ok((outcome, steps, points)) => {
             let d = PyDict::new(py);

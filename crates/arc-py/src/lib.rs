@@ -2,7 +2,8 @@
 //!
 //! Layout: [`errors`] holds the Python exception tree, the one mapping of the core's errors
 //! and the one panic guard, [`conv`] the numpy adapters, [`tree`] the schema-free dict ↔
-//! value-tree converter that setups travel through. Each binding only converts (via [`conv`]), calls the core and
+//! value-tree converter that setups travel through, [`interrupt`] the
+//! Ctrl-C-aware release of the GIL around long native work. Each binding only converts (via [`conv`]), calls the core and
 //! maps the error (via [`errors`]); no math lives here.
 
 pub mod biped;
@@ -10,6 +11,7 @@ pub mod certificate;
 pub mod conv;
 pub mod errors;
 pub mod gait;
+pub mod interrupt;
 pub mod metrics;
 pub mod rapier;
 pub mod robot;

@@ -2,12 +2,13 @@
 //! released) reduced to their metrics in Rust (`biped_dyn::simulation::run_many`), for sweeps
 //! where whole trajectories would not fit in memory.
 
-use biped_dyn::simulation::{RunMetrics, RunSummary, Setup, plan_all, run_summary};
+use biped_dyn::simulation::{RunMetrics, RunSummary, Setup, plan_all, run_summary_cancellable};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 use rayon::prelude::*;
 
 use crate::errors::{Panic, catch_panic, setup_err};
+use crate::interrupt::detach_interruptible;
 use crate::tree::read_setup_py;
 
 /// Reads every setup dict of a batch; an error names the setup's index (`setups[3]: …`).
@@ -92,12 +93,12 @@ pub fn run_summaries<'py>(setups: &Bound<'py, PyList>) -> PyResult<Vec<Bound<'py
     if let Err((i, e)) = py.detach(|| plan_all(&parsed)) {
         return Err(setup_err(py, &e, &format!("setups[{i}]: ")));
     }
-    let results: Vec<Result<RunSummary, Panic>> = py.detach(|| {
+    let results: Vec<Result<RunSummary, Panic>> = detach_interruptible(py, |cancel| {
         parsed
             .par_iter()
-            .map(|s| catch_panic(|| run_summary(s)))
+            .map(|s| catch_panic(|| run_summary_cancellable(s, cancel)))
             .collect()
-    });
+    })?;
     let mut out = Vec::with_capacity(results.len());
     for (i, r) in results.into_iter().enumerate() {
         match r {

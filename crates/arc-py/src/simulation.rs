@@ -1,9 +1,10 @@
 //! `_native.simulate` / `_native.simulate_batch`: a setup dict in ([`crate::tree`]), the
-//! hybrid walking simulation of `biped_dyn::simulation::Setup::run` with the GIL released, a
-//! dict of numpy arrays out. A physical failure (fall, scuff, …) is the result's `outcome`,
+//! hybrid walking simulation of `biped_dyn::simulation::Setup::run` with the GIL released
+//! (Ctrl-C stops it: [`crate::interrupt`]), a dict of numpy arrays out. A physical failure (fall, scuff, …) is the result's `outcome`,
 //! never an exception; invalid inputs raise before anything runs. A panic inside the core is
 //! caught and raised as `ArcError` (it never unwinds into Python).
 
+use biped_dyn::cancel::CancelToken;
 use biped_dyn::simulation::{
     Outcome, Setup, SetupError, SimulationResult, StepRecord, plan_all, run_metrics,
 };
@@ -15,6 +16,7 @@ use rayon::prelude::*;
 
 use crate::conv;
 use crate::errors::{Panic, catch_panic, setup_err};
+use crate::interrupt::detach_interruptible;
 use crate::metrics::{metrics_dict, read_setups};
 use crate::tree::read_setup_py;
 
@@ -132,8 +134,8 @@ enum RunError {
     Panic(Panic),
 }
 
-fn run_guarded(setup: &Setup) -> Result<SimulationResult, RunError> {
-    match catch_panic(|| setup.run()) {
+fn run_guarded(setup: &Setup, cancel: CancelToken) -> Result<SimulationResult, RunError> {
+    match catch_panic(|| setup.run_cancellable(cancel)) {
         Ok(Ok(r)) => Ok(r),
         Ok(Err(e)) => Err(RunError::Setup(e)),
         Err(p) => Err(RunError::Panic(p)),
@@ -174,7 +176,7 @@ pub(crate) fn with_metrics(
 pub fn simulate<'py>(setup: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyDict>> {
     let py = setup.py();
     let s = read_setup_py(setup)?;
-    let result = py.detach(|| run_guarded(&s));
+    let result = detach_interruptible(py, |cancel| run_guarded(&s, cancel))?;
     match result {
         Ok(r) => with_metrics(py, r, s.robot.masses),
         Err(e) => Err(run_err(py, e, "")),
@@ -195,8 +197,9 @@ pub fn simulate_batch<'py>(setups: &Bound<'py, PyList>) -> PyResult<Vec<Bound<'p
     if let Err((i, e)) = py.detach(|| plan_all(&parsed)) {
         return Err(setup_err(py, &e, &format!("setups[{i}]: ")));
     }
-    let results: Vec<Result<SimulationResult, RunError>> =
-        py.detach(|| parsed.par_iter().map(run_guarded).collect());
+    let results: Vec<Result<SimulationResult, RunError>> = detach_interruptible(py, |cancel| {
+        parsed.par_iter().map(|s| run_guarded(s, cancel)).collect()
+    })?;
     let mut out = Vec::with_capacity(results.len());
     for (i, r) in results.into_iter().enumerate() {
         match r {

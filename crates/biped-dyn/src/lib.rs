@@ -10,10 +10,12 @@
 //! - [`gait`]: the reference gait (task-space plan, IK, per-step Bezier polynomials with
 //!   reset-consistent first coefficients, docs/model.md §3.2).
 //! - [`simulation`]: the hybrid closed loop and [`simulation::simulate`].
+//! - [`cancel`]: cooperative cancellation of runs in flight (Ctrl-C).
 //! - [`skeleton`]: world positions of the joint points (stick figures).
 
 pub mod batch;
 mod biped;
+pub mod cancel;
 pub mod certificate;
 pub mod gait;
 pub mod impact;

@@ -285,7 +285,7 @@ fn every_bad_key_type_shape_and_range_names_its_key_path() {
         (
             json!({"simulation": {"steps": 0}}),
             Invalid,
-            "simulation.steps: expected at least 1",
+            "simulation.steps: expected an integer in [1, 10000], got 0",
         ),
         (
             json!({"simulation": {"steps": 2.5}}),
@@ -295,7 +295,7 @@ fn every_bad_key_type_shape_and_range_names_its_key_path() {
         (
             json!({"simulation": {"integrator": {"rtol": -1e-8}}}),
             Invalid,
-            "simulation.integrator.rtol: expected a positive number",
+            "simulation.integrator.rtol: expected a tolerance in [1e-14, 0.1], got -1e-8",
         ),
         (
             json!({"simulation": {"integrator": {"method": "rk4"}}}),

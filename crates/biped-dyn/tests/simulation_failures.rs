@@ -239,7 +239,7 @@ fn negative_rtol_is_a_setup_error() {
     println!("Setup::run: {err}");
     assert!(matches!(
         err,
-        SetupError::Simulation(SimulationSetupError::Setting(ref e)) if e.path == "simulation.integrator.rtol" && e.message.contains("-0.00000001")
+        SetupError::Simulation(SimulationSetupError::Setting(ref e)) if e.path == "simulation.integrator.rtol" && e.message.contains("-1e-8")
     ));
     // and the same through simulate() directly, before anything is integrated
     let mut plant = Plant::new(setup.robot, None, None).unwrap();

@@ -53,17 +53,17 @@ impl PhaseRange {
     /// # Errors
     /// [`GaitError::InvalidSpec`].
     pub fn validate(&self) -> Result<(), GaitError> {
-        if !(self.min.is_finite() && self.min <= 0.0) {
+        if !(self.min >= -1.0 && self.min <= 0.0) {
             return Err(GaitError::InvalidSpec {
                 what: "phase_range.min",
-                requirement: "finite and <= 0",
+                requirement: "in [-1, 0]",
                 value: self.min,
             });
         }
-        if !(self.max.is_finite() && self.max >= 1.0) {
+        if !(self.max >= 1.0 && self.max <= 2.0) {
             return Err(GaitError::InvalidSpec {
                 what: "phase_range.max",
-                requirement: "finite and >= 1",
+                requirement: "in [1, 2]",
                 value: self.max,
             });
         }

@@ -36,18 +36,62 @@ use crate::{Biped, BipedParams, NDOF, Side, mirror};
 /// the IK's Newton settings are not part of a setup).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
 pub struct PlanOptions {
-    /// Bezier degree M (≥ 4). Default 6 (docs/model.md §3.2).
+    /// Bezier degree M, in [4, 20]. Default 6 (docs/model.md §3.2).
     #[serde(rename = "bezier_degree")]
     pub degree: usize,
-    /// Number N of IK samples of the nominal step, s_j = j/(N − 1) (≥ M + 1). Default 41.
+    /// Number N of IK samples of the nominal step, s_j = j/(N − 1), in [M + 1, 10000].
+    /// Default 41.
     pub fit_samples: usize,
     /// Newton settings of the IK.
     #[serde(skip)]
     pub ik: IkOptions,
-    /// Number of phase samples of the swing-height check on (0, 1). Default 400.
+    /// Number of phase samples of the swing-height check on (0, 1), in [1, 100000]. Default
+    /// 400.
     pub check_samples: usize,
     /// Smallest admissible desired swing height inside the step (m). Default 0.
     pub min_swing_height: f64,
+}
+
+/// Largest Bezier degree (`bezier_degree`): beyond it the fit is ill-conditioned and slow.
+pub const MAX_BEZIER_DEGREE: usize = 20;
+/// Most IK samples of the nominal step (`fit_samples`).
+pub const MAX_FIT_SAMPLES: usize = 10_000;
+/// Most phase samples of the swing-height check (`check_samples`).
+pub const MAX_CHECK_SAMPLES: usize = 100_000;
+
+impl PlanOptions {
+    /// Checks the sizes before anything is allocated: degree in [4, 20], fit samples in
+    /// [degree + 1, 10000], check samples in [1, 100000].
+    ///
+    /// # Errors
+    /// [`GaitError::InvalidSpec`] naming the first size out of range.
+    pub fn validate_sizes(&self) -> Result<(), GaitError> {
+        let bad = |what, requirement, value: usize| {
+            Err(GaitError::InvalidSpec {
+                what,
+                requirement,
+                value: value as f64,
+            })
+        };
+        if !(4..=MAX_BEZIER_DEGREE).contains(&self.degree) {
+            return bad("bezier_degree", "an integer in [4, 20]", self.degree);
+        }
+        if !(self.degree + 1..=MAX_FIT_SAMPLES).contains(&self.fit_samples) {
+            return bad(
+                "fit_samples",
+                "an integer in [bezier_degree + 1, 10000]",
+                self.fit_samples,
+            );
+        }
+        if !(1..=MAX_CHECK_SAMPLES).contains(&self.check_samples) {
+            return bad(
+                "check_samples",
+                "an integer in [1, 100000]",
+                self.check_samples,
+            );
+        }
+        Ok(())
+    }
 }
 
 impl Default for PlanOptions {

@@ -74,13 +74,15 @@ impl Default for GaitOptions {
 }
 
 impl GaitOptions {
-    /// Checks the phase range, the mass floor and the guard-arming fraction (the fit and plan
-    /// settings are checked when the nominal step is planned).
+    /// Checks the phase range, the mass floor, the guard-arming fraction and the sizes of the
+    /// fit and plan check (the rest of the plan settings are checked when the nominal step is
+    /// planned).
     ///
     /// # Errors
     /// [`GaitError::InvalidSpec`] naming the first offending setting.
     pub fn validate(&self) -> Result<(), GaitError> {
         self.phase_range.validate()?;
+        self.plan.validate_sizes()?;
         if !(self.mass_floor.is_finite() && self.mass_floor > 0.0) {
             return Err(GaitError::InvalidSpec {
                 what: "mass_floor",

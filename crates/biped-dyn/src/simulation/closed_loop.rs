@@ -12,6 +12,7 @@ use arc_core::control::uncertainty::{SensorNoise, UnmodeledTerm};
 use arc_core::control::{ControlError, Controller, ReferenceSample};
 use thiserror::Error;
 
+use crate::cancel::CancelToken;
 use crate::gait::{Gait, GaitError};
 use crate::integrator::OdeSystem;
 use crate::{Biped, BipedParams, NDOF, Side};
@@ -28,6 +29,12 @@ pub enum ClosedLoopError {
     /// The plant dynamics failed (non-finite state, singular M).
     #[error("plant: {0}")]
     Dynamics(#[from] DynamicsError),
+    /// The phase used up its right-hand-side evaluations (`simulation.budget`).
+    #[error("right-hand-side evaluation budget of {0} per step exhausted")]
+    BudgetExceeded(u64),
+    /// The run was cancelled ([`crate::cancel`]).
+    #[error("cancelled")]
+    Cancelled,
 }
 
 /// The controller's measurements at t: (q, q̇) + η(t) with the sensor noise η (none: exact),
@@ -60,6 +67,7 @@ pub struct Plant {
     bipeds: [Biped; 2],
     unmodeled: Option<Box<dyn UnmodeledTerm>>,
     noise: Option<SensorNoise>,
+    cancel: Option<CancelToken>,
 }
 
 impl Plant {
@@ -100,7 +108,14 @@ impl Plant {
             ],
             unmodeled,
             noise,
+            cancel: None,
         })
+    }
+
+    /// Stops every closed loop of this plant once `cancel` is cancelled (the right-hand
+    /// side then fails with [`ClosedLoopError::Cancelled`]).
+    pub fn set_cancel(&mut self, cancel: CancelToken) {
+        self.cancel = Some(cancel);
     }
 
     /// The true parameters.
@@ -137,6 +152,9 @@ pub struct ClosedLoop<'a> {
     gait: &'a Gait,
     side: Side,
     held: Option<Held>,
+    // evaluations left in this phase's budget
+    rhs_left: u64,
+    rhs_budget: u64,
     // scratch, overwritten by every evaluation
     pub(crate) q_d: [f64; NDOF],
     pub(crate) qd_d: [f64; NDOF],
@@ -158,6 +176,8 @@ impl<'a> ClosedLoop<'a> {
             controller,
             gait,
             held: None,
+            rhs_left: u64::MAX,
+            rhs_budget: u64::MAX,
             q_d: [0.0; NDOF],
             qd_d: [0.0; NDOF],
             qdd_d: [0.0; NDOF],
@@ -194,6 +214,13 @@ impl<'a> ClosedLoop<'a> {
     #[must_use]
     pub fn state_len(&self) -> usize {
         2 * NDOF + self.state_dot.len()
+    }
+
+    /// Limits the right-hand-side evaluations of this closed loop to `evals` (the phase's
+    /// budget): [`OdeSystem::rhs`] then fails with [`ClosedLoopError::BudgetExceeded`].
+    pub fn limit_evaluations(&mut self, evals: u64) {
+        self.rhs_left = evals;
+        self.rhs_budget = evals;
     }
 
     /// Holds (u, ẋ_ctrl) constant from now on (sampled mode), or releases the hold.
@@ -256,6 +283,13 @@ impl OdeSystem for ClosedLoop<'_> {
     }
 
     fn rhs(&mut self, t: f64, x: &[f64], dx: &mut [f64]) -> Result<(), ClosedLoopError> {
+        if self.plant.cancel.is_some_and(|c| c.is_cancelled()) {
+            return Err(ClosedLoopError::Cancelled);
+        }
+        if self.rhs_left == 0 {
+            return Err(ClosedLoopError::BudgetExceeded(self.rhs_budget));
+        }
+        self.rhs_left -= 1;
         match &self.held {
             None => self.evaluate_control(t, x)?,
             Some(held) => {

@@ -4,10 +4,18 @@
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
+use super::budget::RunBudget;
 use super::key_error::{KeyError, check_range};
 use crate::NDOF;
 use crate::gait::Gait;
 use crate::integrator::{Dopri5Options, Method, Radau5Options};
+
+/// Most walking steps a run may ask for (`simulation.steps`).
+pub const MAX_STEPS: usize = 10_000;
+/// Largest initial position error per joint (rad): beyond a half turn the angle wraps.
+pub const MAX_POSITION_ERROR: f64 = std::f64::consts::PI;
+/// Largest initial rate error per joint (rad/s).
+pub const MAX_VELOCITY_ERROR: f64 = 100.0;
 
 /// The integrator of the continuous phases (the result states it; see docs/work-precision.md).
 /// Serde form: a table tagged by `method` (`"dopri5"`, `"rk4"`); a new variant is one more
@@ -197,18 +205,21 @@ impl InitialCondition {
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct SimulationConfig {
-    /// Steps to complete (impacts to reach).
+    /// Steps to complete (impacts to reach), in [1, 10000].
     pub steps: usize,
     /// Integrator of the continuous phases.
     pub integrator: IntegratorChoice,
     /// When the controller runs.
     pub timing: ControlTiming,
-    /// Period of the recorded samples (s). Default 1e-3.
+    /// Period of the recorded samples (s), in [1e-6, 1]. Default 1e-3.
     pub record_period: f64,
     /// Failure limits.
     pub limits: FailureLimits,
     /// Initial condition.
     pub initial: InitialCondition,
+    /// The run's work budget (limits on integrator steps, evaluations and the smallest step).
+    #[serde(default)]
+    pub budget: RunBudget,
 }
 
 impl Default for SimulationConfig {
@@ -220,6 +231,7 @@ impl Default for SimulationConfig {
             record_period: 1e-3,
             limits: FailureLimits::default(),
             initial: InitialCondition::default(),
+            budget: RunBudget::default(),
         }
     }
 }
@@ -232,23 +244,46 @@ impl SimulationConfig {
     pub fn validate(&self) -> Result<(), KeyError> {
         const POSITIVE: &str = "a positive number";
         const UNIT: &str = "a number in [0, 1)";
-        if self.steps == 0 {
-            return Err(KeyError::range("simulation.steps", "at least 1", 0.0));
+        if !(1..=MAX_STEPS).contains(&self.steps) {
+            return Err(KeyError::range(
+                "simulation.steps",
+                "an integer in [1, 10000]",
+                self.steps as f64,
+            ));
         }
+        self.budget.validate()?;
         let p = self.record_period;
-        check_range("simulation.record_period", p, p > 0.0, POSITIVE)?;
+        let period_range = "a period in [1e-6, 1] s";
+        check_range(
+            "simulation.record_period",
+            p,
+            (1e-6..=1.0).contains(&p),
+            period_range,
+        )?;
         match self.integrator {
             IntegratorChoice::Dopri5 { rtol, atol } | IntegratorChoice::Radau5 { rtol, atol } => {
-                check_range("simulation.integrator.rtol", rtol, rtol > 0.0, POSITIVE)?;
-                check_range("simulation.integrator.atol", atol, atol > 0.0, POSITIVE)?;
+                // below 1e-14 the error estimate is round-off: the integrator cannot meet it
+                let r = "a tolerance in [1e-14, 0.1]";
+                let ok = (1e-14..=0.1).contains(&rtol);
+                check_range("simulation.integrator.rtol", rtol, ok, r)?;
+                let ok = atol > 0.0 && atol <= 1.0;
+                check_range(
+                    "simulation.integrator.atol",
+                    atol,
+                    ok,
+                    "a tolerance in (0, 1]",
+                )?;
             }
             IntegratorChoice::Rk4 { dt } => {
-                check_range("simulation.integrator.dt", dt, dt > 0.0, POSITIVE)?;
+                let min = self.budget.min_step;
+                let ok = dt >= min && dt <= 0.1;
+                let r = format!("a step in [simulation.budget.min_step = {min:e}, 0.1] s");
+                check_range("simulation.integrator.dt", dt, ok, &r)?;
             }
         }
         if let ControlTiming::Sampled { period } = self.timing {
             let path = "simulation.timing.control_period";
-            check_range(path, period, period > 0.0, POSITIVE)?;
+            check_range(path, period, (1e-6..=1.0).contains(&period), period_range)?;
         }
         let l = &self.limits;
         let h = l.min_hip_height;
@@ -271,13 +306,24 @@ impl SimulationConfig {
             (0.0..1.0).contains(&s0),
             UNIT,
         )?;
-        for (key, values) in [
-            ("position_error", &i.position_error),
-            ("velocity_error", &i.velocity_error),
+        for (key, values, bound, unit) in [
+            (
+                "position_error",
+                &i.position_error,
+                MAX_POSITION_ERROR,
+                "rad",
+            ),
+            (
+                "velocity_error",
+                &i.velocity_error,
+                MAX_VELOCITY_ERROR,
+                "rad/s",
+            ),
         ] {
             for (j, v) in values.iter().enumerate() {
                 let path = format!("simulation.initial.{key}[{j}]");
-                check_range(&path, *v, true, "a finite number")?;
+                let r = format!("a number in [-{bound}, {bound}] {unit}");
+                check_range(&path, *v, v.abs() <= bound, &r)?;
             }
         }
         Ok(())

@@ -45,8 +45,19 @@ impl KeyError {
         Self::new(
             path,
             KeyProblem::Invalid,
-            format!("expected {requirement}, got {value}"),
+            format!("expected {requirement}, got {}", compact(value)),
         )
+    }
+}
+
+/// `value` as written in a message: plain for ordinary magnitudes, in exponent form beyond
+/// (1e300 is "1e300", not 301 digits).
+fn compact(value: f64) -> String {
+    let a = value.abs();
+    if a != 0.0 && a.is_finite() && !(1e-4..1e6).contains(&a) {
+        format!("{value:e}")
+    } else {
+        format!("{value}")
     }
 }
 

@@ -11,6 +11,7 @@ use rayon::prelude::*;
 use super::metrics::{RunMetrics, run_metrics};
 use super::outcome::Outcome;
 use super::setup::{Setup, SetupError};
+use crate::cancel::CancelToken;
 use crate::integrator::Stats;
 
 /// The summary of one run of a batch.
@@ -57,7 +58,14 @@ pub fn plan_all(setups: &[Setup]) -> Result<(), (usize, SetupError)> {
 /// Runs one setup to its summary; planning failures become a model-failure summary.
 #[must_use]
 pub fn run_summary(setup: &Setup) -> RunSummary {
-    match setup.run() {
+    run_summary_cancellable(setup, CancelToken::now())
+}
+
+/// [`run_summary`], stopped when `cancel` is cancelled (the summary's outcome is then
+/// `cancelled`).
+#[must_use]
+pub fn run_summary_cancellable(setup: &Setup, cancel: CancelToken) -> RunSummary {
+    match setup.run_cancellable(cancel) {
         Ok(result) => {
             let (failure_t, message) = match &result.outcome {
                 Outcome::Completed => (f64::NAN, String::new()),
@@ -96,5 +104,15 @@ pub fn run_summary(setup: &Setup) -> RunSummary {
 /// Runs every setup in parallel on the current rayon pool; results in input order.
 #[must_use]
 pub fn run_many(setups: &[Setup]) -> Vec<RunSummary> {
-    setups.par_iter().map(run_summary).collect()
+    run_many_cancellable(setups, CancelToken::now())
+}
+
+/// [`run_many`], stopped when `cancel` is cancelled: runs in flight end as `cancelled` and
+/// runs not started yet are not run (their summaries are `cancelled` too).
+#[must_use]
+pub fn run_many_cancellable(setups: &[Setup], cancel: CancelToken) -> Vec<RunSummary> {
+    setups
+        .par_iter()
+        .map(|s| run_summary_cancellable(s, cancel))
+        .collect()
 }

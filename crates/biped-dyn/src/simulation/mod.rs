@@ -4,6 +4,7 @@
 //! relabeling, re-planning of the reference from the controller's estimate, the controller's
 //! step-start reset, and a structured outcome for every way a run can end.
 //!
+//! - [`budget`]: the work budget of a run (steps, evaluations, smallest step).
 //! - [`config`]: what to simulate (steps, integrator and tolerance, control timing, failure
 //!   limits, initial error).
 //! - [`closed_loop`]: the ODE ẋ = f(t, x) of one continuous phase, x = [q; q̇; x_ctrl].
@@ -17,10 +18,13 @@
 //! - [`recording`]: the recorded rows and the per-step extremes.
 //! - [`run`]: [`simulate`] (the rigid plant through the loop) and the settings checks.
 //! - [`setup`]: a whole experiment as plain data ([`Setup`]) and its run.
+//! - [`setup_bounds`]: the ranges of gains, uncertainty, noise and recording size.
+//! - [`start_check`]: checks against the planned gait at t0 (a fall guard that can fire).
 //! - [`paper`]: the paper's Section V setup, the one place its values are written.
 //! - [`setup_tree`]: a setup as a value tree (TOML, Python dicts): strict reading over the
 //!   paper's defaults, key-path errors ([`key_error`]), the JSON schema.
 
+pub mod budget;
 pub mod closed_loop;
 pub mod config;
 pub mod estimated_impact_map;
@@ -34,8 +38,11 @@ pub mod recording;
 pub mod rigid_plant;
 pub mod run;
 pub mod setup;
+pub mod setup_bounds;
 pub mod setup_tree;
+pub mod start_check;
 
+pub use budget::RunBudget;
 pub use closed_loop::{ClosedLoop, ClosedLoopError, Plant, measure};
 pub use config::{
     ControlTiming, FailureLimits, InitialCondition, IntegratorChoice, SimulationConfig,
@@ -43,7 +50,10 @@ pub use config::{
 pub use estimated_impact_map::EstimatedImpactMap;
 pub use hybrid_loop::{HybridPlant, Impact, LoopObserver, Phase, Touchdown, run_hybrid};
 pub use key_error::{KeyError, KeyProblem};
-pub use many::{RunSummary, plan_all, run_many, run_summary, validate_all};
+pub use many::{
+    RunSummary, plan_all, run_many, run_many_cancellable, run_summary, run_summary_cancellable,
+    validate_all,
+};
 pub use metrics::{RunMetrics, StepMetrics, run_metrics};
 pub use outcome::{
     FailureKind, Outcome, SimulationFailure, SimulationResult, StepExtremes, StepRecord,

@@ -21,11 +21,19 @@ pub enum FailureKind {
     Diverged,
     /// The controller, reference or plant failed to evaluate.
     ModelFailure,
+    /// The run used up its work budget (`simulation.budget`: accepted steps or rhs
+    /// evaluations of a walking step).
+    BudgetExceeded,
+    /// The adaptive step fell below `simulation.budget.min_step` (a blow-up or a phase
+    /// stiffer than the integrator can follow).
+    StepSizeUnderflow,
+    /// The run was cancelled (Ctrl-C); the binding raises `KeyboardInterrupt`.
+    Cancelled,
 }
 
 impl FailureKind {
     /// Every kind, in declaration order.
-    pub const ALL: [FailureKind; 7] = [
+    pub const ALL: [FailureKind; 10] = [
         FailureKind::Fell,
         FailureKind::Scuffed,
         FailureKind::StepTooLong,
@@ -33,6 +41,9 @@ impl FailureKind {
         FailureKind::InvalidImpact,
         FailureKind::Diverged,
         FailureKind::ModelFailure,
+        FailureKind::BudgetExceeded,
+        FailureKind::StepSizeUnderflow,
+        FailureKind::Cancelled,
     ];
 
     /// Lower-case name used in reports ("fell", "scuffed", …).
@@ -46,6 +57,9 @@ impl FailureKind {
             FailureKind::InvalidImpact => "invalid_impact",
             FailureKind::Diverged => "diverged",
             FailureKind::ModelFailure => "model_failure",
+            FailureKind::BudgetExceeded => "budget_exceeded",
+            FailureKind::StepSizeUnderflow => "step_size_underflow",
+            FailureKind::Cancelled => "cancelled",
         }
     }
 }
@@ -181,6 +195,22 @@ pub struct SimulationResult {
 }
 
 impl SimulationResult {
+    /// The result of a run cancelled before it started: no rows, outcome `cancelled` at
+    /// t = NaN in step 1 with a NaN state.
+    #[must_use]
+    pub fn cancelled_before_start(integrator: String) -> Self {
+        let mut r = Self::empty(0, integrator);
+        r.outcome = Outcome::Failed(SimulationFailure {
+            kind: FailureKind::Cancelled,
+            t: f64::NAN,
+            step: 1,
+            q: [f64::NAN; NDOF],
+            qd: [f64::NAN; NDOF],
+            message: "cancelled before the run started".to_owned(),
+        });
+        r
+    }
+
     /// A result with no samples yet, for a controller state of `controller_state_len` and the
     /// integrator description `integrator` (the outcome starts as completed).
     #[must_use]

@@ -131,7 +131,12 @@ enum Segment {
     Reached(f64, Vec<f64>),
 }
 
-fn segment_failure(outcome: PhaseOutcome<ClosedLoopError>, k: usize, limits: (f64, f64)) -> Stop {
+fn segment_failure(
+    outcome: PhaseOutcome<ClosedLoopError>,
+    k: usize,
+    limits: (f64, f64),
+    steps_budget: u64,
+) -> Stop {
     let (min_hip, scuff_depth) = limits;
     match outcome {
         PhaseOutcome::Event { index: 1, t, x, .. } => failure(
@@ -154,12 +159,25 @@ fn segment_failure(outcome: PhaseOutcome<ClosedLoopError>, k: usize, limits: (f6
             // a model failure on a blown-up state (e.g. the controller's gain overflowing at
             // |q| ~ 1e21 inside an RK4 stage) is divergence
             let blown_up = x.iter().any(|v| !v.is_finite() || v.abs() > DIVERGED_STATE);
-            let kind = match f {
+            let kind = match &f {
+                Failure::Rhs {
+                    source: ClosedLoopError::BudgetExceeded(_),
+                    ..
+                }
+                | Failure::MaxSteps(_) => FailureKind::BudgetExceeded,
+                Failure::Rhs {
+                    source: ClosedLoopError::Cancelled,
+                    ..
+                } => FailureKind::Cancelled,
+                Failure::StepSizeUnderflow { .. } => FailureKind::StepSizeUnderflow,
                 Failure::Rhs { .. } if !blown_up => FailureKind::ModelFailure,
                 _ => FailureKind::Diverged,
             };
             let message = match &f {
                 Failure::Rhs { source, t_eval } => format!("at t = {t_eval}: {source}"),
+                Failure::MaxSteps(_) => {
+                    format!("integrator step budget of {steps_budget} per step exhausted")
+                }
                 other => other.to_string(),
             };
             failure(kind, t, k, &x[..NDOF], &x[NDOF..], message)
@@ -233,10 +251,13 @@ impl HybridPlant for RigidPlant<'_> {
         let side = gait.side();
         let period = gait.period();
         let mut x: Vec<f64> = q.iter().chain(&qd).chain(xc.iter()).copied().collect();
-        let options_for = |sampling: Sampling| IntegrateOptions {
+        let budget = config.budget;
+        let options_for = |sampling: Sampling, steps_left: u64| IntegrateOptions {
             sampling,
-            ..IntegrateOptions::new(config.integrator.method())
+            max_steps: steps_left,
+            ..IntegrateOptions::new(budget.apply(config.integrator.method()))
         };
+        let mut steps_used = 0_u64;
         let t_arm = gait.guard_arm_time().max(t);
         let t_end = gait.planned_step_start() + gait.options().phase_range.max * period;
         let mut foot = self.plant.biped(side).clone();
@@ -267,6 +288,7 @@ impl HybridPlant for RigidPlant<'_> {
             ControlTiming::Sampled { period } => (from + period).min(t_end),
         };
         let mut cl = ClosedLoop::new(self.plant, controller, gait);
+        cl.limit_evaluations(budget.rhs_evals_per_step);
         // integrate the phase, segment by segment in sampled mode
         let (te, x_minus, held_u) = loop {
             let seg_end = segment_end(t);
@@ -296,7 +318,11 @@ impl HybridPlant for RigidPlant<'_> {
                 }
             };
             let mut trace = PhaseTrace::default();
-            let options = options_for(Sampling::At(grid(t, seg_end, config.record_period)));
+            let steps_left = budget.steps_per_step.saturating_sub(steps_used);
+            let options = options_for(
+                Sampling::At(grid(t, seg_end, config.record_period)),
+                steps_left,
+            );
             let run = integrate_until_observed(
                 &mut cl,
                 t,
@@ -308,6 +334,7 @@ impl HybridPlant for RigidPlant<'_> {
             )
             .map_err(|e| fail_here(&x, format!("integrator setup: {e}")))?;
             recording.add_stats(&run.stats);
+            steps_used += run.stats.accepted;
             let n = x.len();
             let recorded = trace.sample_t.iter().enumerate().try_for_each(|(i, ts)| {
                 let row = evaluate(
@@ -338,7 +365,10 @@ impl HybridPlant for RigidPlant<'_> {
                     t: te,
                     x: xe,
                 } => Segment::Touchdown(te, xe),
-                other => return Err(segment_failure(other, k, (min_hip, scuff_depth))),
+                other => {
+                    let limits = (min_hip, scuff_depth);
+                    return Err(segment_failure(other, k, limits, budget.steps_per_step));
+                }
             };
             match segment {
                 Segment::Touchdown(te, xe) => break (te, xe, held),

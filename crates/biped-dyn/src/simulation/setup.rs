@@ -27,6 +27,9 @@ use super::estimated_impact_map::EstimatedImpactMap;
 use super::key_error::{KeyError, KeyProblem, check_range};
 use super::outcome::SimulationResult;
 use super::run::{SimulationSetupError, simulate};
+use super::setup_bounds::check_setup_ranges;
+use super::start_check::check_fall_limit;
+use crate::cancel::CancelToken;
 use crate::gait::{Gait, GaitError, GaitOptions, NominalGaitSpec};
 use crate::{BipedParams, NDOF, NPARAMS, Side, StanceModel};
 
@@ -213,20 +216,23 @@ impl Setup {
         })
     }
 
-    /// The planned reference gait (step 1 started).
+    /// The planned reference gait (step 1 started), checked against the fall limit
+    /// ([`super::start_check`]).
     ///
     /// # Errors
-    /// Invalid gait spec or a planning failure.
+    /// Invalid gait spec, a planning failure, or a fall guard that could never fire.
     pub fn build_gait(&self) -> Result<Gait, SetupError> {
         let mut reset = EstimatedImpactMap::new(self.robot);
-        Ok(Gait::new(
+        let gait = Gait::new(
             self.robot,
             self.gait.spec,
             self.gait.options,
             self.gait.first_side,
             self.initial_estimate()?,
             &mut reset,
-        )?)
+        )?;
+        check_fall_limit(self, &gait)?;
+        Ok(gait)
     }
 
     /// The controller object.
@@ -327,11 +333,7 @@ impl Setup {
                 what,
                 requirement,
                 value,
-            } => KeyError::new(
-                format!("gait.{what}"),
-                KeyProblem::Invalid,
-                format!("expected {requirement}, got {value}"),
-            ),
+            } => KeyError::range(format!("gait.{what}"), requirement, value),
             other => invalid("gait", &other),
         };
         self.gait.spec.validate(&self.robot).map_err(gait_key)?;
@@ -358,6 +360,7 @@ impl Setup {
         }
         self.build_noise().map_err(|e| invalid("noise", &e))?;
         self.simulation.validate()?;
+        check_setup_ranges(self)?;
         Ok(())
     }
 
@@ -469,7 +472,21 @@ impl Setup {
     /// # Errors
     /// [`SetupError`] for invalid inputs; a physical failure is the result's outcome instead.
     pub fn run(&self) -> Result<SimulationResult, SetupError> {
+        self.run_cancellable(CancelToken::now())
+    }
+
+    /// [`Self::run`], stopped when `cancel` is cancelled: the outcome is then
+    /// `FailureKind::Cancelled` (at once if it already was).
+    ///
+    /// # Errors
+    /// As [`Self::run`].
+    pub fn run_cancellable(&self, cancel: CancelToken) -> Result<SimulationResult, SetupError> {
+        if cancel.is_cancelled() {
+            let integrator = self.simulation.integrator.describe();
+            return Ok(SimulationResult::cancelled_before_start(integrator));
+        }
         let mut plant = self.build_plant()?;
+        plant.set_cancel(cancel);
         let mut controller = self.build_controller()?;
         let mut gait = self.build_gait()?;
         let mut reset = EstimatedImpactMap::new(self.robot);
