@@ -94,11 +94,13 @@ class GaitSpec:
     touchdown_vertical_speed: float = _at(_PAPER, 'gait', 'touchdown_vertical_speed')
     #: Stance leg of step 1.
     first_side: Side = _at(_PAPER, 'gait', 'first_side')
-    #: Bezier degree M (≥ 4). Default 6 (docs/model.md §3.2).
+    #: Bezier degree M, in [4, 20]. Default 6 (docs/model.md §3.2).
     bezier_degree: int = _at(_PAPER, 'gait', 'bezier_degree')
-    #: Number N of IK samples of the nominal step, s_j = j/(N − 1) (≥ M + 1). Default 41.
+    #: Number N of IK samples of the nominal step, s_j = j/(N − 1), in [M + 1, 10000].
+    #: Default 41.
     fit_samples: int = _at(_PAPER, 'gait', 'fit_samples')
-    #: Number of phase samples of the swing-height check on (0, 1). Default 400.
+    #: Number of phase samples of the swing-height check on (0, 1), in [1, 100000]. Default
+    #: 400.
     check_samples: int = _at(_PAPER, 'gait', 'check_samples')
     #: Smallest admissible desired swing height inside the step (m). Default 0.
     min_swing_height: float = _at(_PAPER, 'gait', 'min_swing_height')
@@ -277,21 +279,38 @@ class InitialCondition:
 
 
 @dataclass(frozen=True)
+class RunBudget:
+    """The work budget of a run (the setup's `simulation.budget` section; a missing key takes
+    the [`Default`] value)."""
+
+    #: Accepted integrator steps allowed per walking step, in [1, 1e12]. Default 2·10⁶.
+    steps_per_step: int = _at(_PAPER, 'simulation', 'budget', 'steps_per_step')
+    #: Right-hand-side evaluations allowed per walking step, in [1, 1e12]. Default 2·10⁷.
+    rhs_evals_per_step: int = _at(_PAPER, 'simulation', 'budget', 'rhs_evals_per_step')
+    #: Smallest admissible integrator step (s), in [1e-15, 1e-3]: an adaptive step below it
+    #: ends the run (`step_size_underflow`), a fixed RK4 step below it is refused. Default
+    #: 1e-12.
+    min_step: float = _at(_PAPER, 'simulation', 'budget', 'min_step')
+
+
+@dataclass(frozen=True)
 class SimulationSpec:
     """Everything about a run except the robot, gait and controller objects."""
 
-    #: Steps to complete (impacts to reach).
+    #: Steps to complete (impacts to reach), in [1, 10000].
     steps: int = _at(_PAPER, 'simulation', 'steps')
     #: Integrator of the continuous phases.
     integrator: Dopri5 | Rk4 | Radau5 = field(default_factory=lambda: from_tree(Dopri5 | Rk4 | Radau5, _at(_PAPER, 'simulation', 'integrator')))
     #: When the controller runs.
     timing: Continuous | Sampled = field(default_factory=lambda: from_tree(Continuous | Sampled, _at(_PAPER, 'simulation', 'timing')))
-    #: Period of the recorded samples (s). Default 1e-3.
+    #: Period of the recorded samples (s), in [1e-6, 1]. Default 1e-3.
     record_period: float = _at(_PAPER, 'simulation', 'record_period')
     #: Failure limits.
     limits: FailureLimits = field(default_factory=FailureLimits)
     #: Initial condition.
     initial: InitialCondition = field(default_factory=InitialCondition)
+    #: The run's work budget (limits on integrator steps, evaluations and the smallest step).
+    budget: RunBudget = field(default_factory=RunBudget)
 
 
 @dataclass(frozen=True)
@@ -326,6 +345,7 @@ __all__ = [
     "Radau5",
     "Rk4",
     "RobotSpec",
+    "RunBudget",
     "Sampled",
     "Setup",
     "Side",

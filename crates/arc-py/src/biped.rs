@@ -6,6 +6,8 @@ use biped_dyn::batch::{self, BatchError};
 use biped_dyn::{Biped, BipedParams, NDOF, NPARAMS, Side, impact_map, to_urdf};
 use nalgebra::{DMatrix, DVector};
 use numpy::{PyArray1, PyArray2, PyArray3};
+use std::sync::{Mutex, MutexGuard, PoisonError};
+
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
@@ -40,8 +42,16 @@ fn parse_side(py: Python<'_>, stance: &str) -> PyResult<Side> {
 ///     (default: the paper's [0.4, 0.8, 4.8]).
 /// :param stance: ``"left"`` or ``"right"``, the stance leg.
 /// :raises InvalidParameterError: for a non-positive or non-finite mass or an unknown side.
-#[pyclass(module = "arcbiped", name = "Biped")]
+#[pyclass(module = "arcbiped", name = "Biped", frozen)]
 pub struct PyBiped {
+    state: Mutex<BipedState>,
+}
+
+/// The dynamics object and its output buffers, behind the lock that makes a `Biped` shareable
+/// by threads: a call locks it with the GIL held and never across a release of the GIL (the
+/// batched calls work on a copy), so calls from several threads run one after the other and
+/// give the serial results.
+struct BipedState {
     inner: Biped,
     matrix: DMatrix<f64>,
     y: DMatrix<f64>,
@@ -50,6 +60,17 @@ pub struct PyBiped {
 }
 
 impl PyBiped {
+    /// The locked state (a panic while it was held cannot leave it half-written: every call
+    /// overwrites the buffers it reads).
+    fn state(&self) -> MutexGuard<'_, BipedState> {
+        self.state.lock().unwrap_or_else(PoisonError::into_inner)
+    }
+
+    /// A copy of the dynamics object for a batched call (which releases the GIL).
+    fn snapshot(&self) -> Biped {
+        self.state().inner.clone()
+    }
+
     fn read<'py>(py: Python<'py>, name: &str, obj: &Bound<'py, PyAny>) -> PyResult<Vec<f64>> {
         let v = conv::read_vector(name, obj, NDOF)?;
         conv::ensure_finite(py, name, v.as_slice())?;
@@ -106,11 +127,13 @@ impl PyBiped {
         }
         let inner = Biped::new(params, side).or_raise(py)?;
         Ok(Self {
-            inner,
-            matrix: DMatrix::zeros(NDOF, NDOF),
-            y: DMatrix::zeros(NDOF, NPARAMS),
-            f0: DVector::zeros(NDOF),
-            y_full: DMatrix::zeros(NDOF, NPARAMS_FULL),
+            state: Mutex::new(BipedState {
+                inner,
+                matrix: DMatrix::zeros(NDOF, NDOF),
+                y: DMatrix::zeros(NDOF, NPARAMS),
+                f0: DVector::zeros(NDOF),
+                y_full: DMatrix::zeros(NDOF, NPARAMS_FULL),
+            }),
         })
     }
 
@@ -123,13 +146,17 @@ impl PyBiped {
     /// The true masses β = [m1, m2, mT] (kg), shape (3,).
     #[getter]
     fn beta<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        conv::vector_out(py, &self.inner.beta())
+        let mut guard = self.state();
+        let st = &mut *guard;
+        conv::vector_out(py, &st.inner.beta())
     }
 
     /// The stance leg, ``"left"`` or ``"right"``.
     #[getter]
     fn stance(&self) -> &'static str {
-        self.inner.side().name()
+        let mut guard = self.state();
+        let st = &mut *guard;
+        st.inner.side().name()
     }
 
     /// The joint names in q order.
@@ -140,58 +167,64 @@ impl PyBiped {
 
     /// M(q), shape (9, 9), symmetric positive definite.
     fn mass_matrix<'py>(
-        &mut self,
+        &self,
         py: Python<'py>,
         q: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        let mut guard = self.state();
+        let st = &mut *guard;
         let q = Self::read(py, "q", q)?;
-        self.inner
-            .mass_matrix_into(&q, &mut self.matrix)
-            .or_raise(py)?;
-        Ok(conv::matrix_out(py, &self.matrix))
+        st.inner.mass_matrix_into(&q, &mut st.matrix).or_raise(py)?;
+        Ok(conv::matrix_out(py, &st.matrix))
     }
 
     /// C(q, q̇), shape (9, 9), with Ṁ − 2C skew-symmetric (Christoffel-consistent).
     fn coriolis_matrix<'py>(
-        &mut self,
+        &self,
         py: Python<'py>,
         q: &Bound<'py, PyAny>,
         qd: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        let mut guard = self.state();
+        let st = &mut *guard;
         let (q, qd) = (Self::read(py, "q", q)?, Self::read(py, "qd", qd)?);
-        self.inner
-            .coriolis_matrix_into(&q, &qd, &mut self.matrix)
+        st.inner
+            .coriolis_matrix_into(&q, &qd, &mut st.matrix)
             .or_raise(py)?;
-        Ok(conv::matrix_out(py, &self.matrix))
+        Ok(conv::matrix_out(py, &st.matrix))
     }
 
     /// G(q), shape (9,).
     fn gravity<'py>(
-        &mut self,
+        &self,
         py: Python<'py>,
         q: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let mut guard = self.state();
+        let st = &mut *guard;
         let q = Self::read(py, "q", q)?;
         let mut g = [0.0; NDOF];
-        self.inner.gravity_into(&q, &mut g).or_raise(py)?;
+        st.inner.gravity_into(&q, &mut g).or_raise(py)?;
         Ok(conv::vector_out(py, &g))
     }
 
     /// τ = M(q) q̈ + C(q, q̇) q̇ + G(q), shape (9,).
     fn inverse_dynamics<'py>(
-        &mut self,
+        &self,
         py: Python<'py>,
         q: &Bound<'py, PyAny>,
         qd: &Bound<'py, PyAny>,
         qdd: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let mut guard = self.state();
+        let st = &mut *guard;
         let (q, qd, qdd) = (
             Self::read(py, "q", q)?,
             Self::read(py, "qd", qd)?,
             Self::read(py, "qdd", qdd)?,
         );
         let mut tau = [0.0; NDOF];
-        self.inner
+        st.inner
             .inverse_dynamics_into(&q, &qd, &qdd, &mut tau)
             .or_raise(py)?;
         Ok(conv::vector_out(py, &tau))
@@ -199,19 +232,21 @@ impl PyBiped {
 
     /// q̈ = M⁻¹(τ − C q̇ − G), shape (9,).
     fn forward_dynamics<'py>(
-        &mut self,
+        &self,
         py: Python<'py>,
         q: &Bound<'py, PyAny>,
         qd: &Bound<'py, PyAny>,
         tau: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let mut guard = self.state();
+        let st = &mut *guard;
         let (q, qd, tau) = (
             Self::read(py, "q", q)?,
             Self::read(py, "qd", qd)?,
             Self::read(py, "tau", tau)?,
         );
         let mut qdd = [0.0; NDOF];
-        self.inner
+        st.inner
             .forward_dynamics_into(&q, &qd, &tau, &mut qdd)
             .or_raise(py)?;
         Ok(conv::vector_out(py, &qdd))
@@ -219,17 +254,19 @@ impl PyBiped {
 
     /// M(q) q̈_r + C(q, q̇) q̇_r + G(q) with the true masses, shape (9,).
     fn slotine_li<'py>(
-        &mut self,
+        &self,
         py: Python<'py>,
         q: &Bound<'py, PyAny>,
         qd: &Bound<'py, PyAny>,
         qdr: &Bound<'py, PyAny>,
         qddr: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let mut guard = self.state();
+        let st = &mut *guard;
         let (q, qd) = (Self::read(py, "q", q)?, Self::read(py, "qd", qd)?);
         let (qdr, qddr) = (Self::read(py, "qdr", qdr)?, Self::read(py, "qddr", qddr)?);
         let mut tau = [0.0; NDOF];
-        self.inner
+        st.inner
             .slotine_li_into(&q, &qd, &qdr, &qddr, &mut tau)
             .or_raise(py)?;
         Ok(conv::vector_out(py, &tau))
@@ -242,21 +279,23 @@ impl PyBiped {
         reason = "the (Y, f0) pair the Python API returns"
     )]
     fn regressor<'py>(
-        &mut self,
+        &self,
         py: Python<'py>,
         q: &Bound<'py, PyAny>,
         qd: &Bound<'py, PyAny>,
         qdr: &Bound<'py, PyAny>,
         qddr: &Bound<'py, PyAny>,
     ) -> PyResult<(Bound<'py, PyArray2<f64>>, Bound<'py, PyArray1<f64>>)> {
+        let mut guard = self.state();
+        let st = &mut *guard;
         let (q, qd) = (Self::read(py, "q", q)?, Self::read(py, "qd", qd)?);
         let (qdr, qddr) = (Self::read(py, "qdr", qdr)?, Self::read(py, "qddr", qddr)?);
-        self.inner
-            .regressor_into(&q, &qd, &qdr, &qddr, &mut self.y, &mut self.f0)
+        st.inner
+            .regressor_into(&q, &qd, &qdr, &qddr, &mut st.y, &mut st.f0)
             .or_raise(py)?;
         Ok((
-            conv::matrix_out(py, &self.y),
-            conv::vector_out(py, self.f0.as_slice()),
+            conv::matrix_out(py, &st.y),
+            conv::vector_out(py, st.f0.as_slice()),
         ))
     }
 
@@ -264,64 +303,76 @@ impl PyBiped {
     /// shape (9, 90), columns body-major in the order [m, mc_x, mc_y, mc_z, I_xx, I_xy, I_yy,
     /// I_xz, I_yz, I_zz] about the body origin (Pinocchio's order).
     fn full_regressor<'py>(
-        &mut self,
+        &self,
         py: Python<'py>,
         q: &Bound<'py, PyAny>,
         qd: &Bound<'py, PyAny>,
         qdr: &Bound<'py, PyAny>,
         qddr: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        let mut guard = self.state();
+        let st = &mut *guard;
         let (q, qd) = (Self::read(py, "q", q)?, Self::read(py, "qd", qd)?);
         let (qdr, qddr) = (Self::read(py, "qdr", qdr)?, Self::read(py, "qddr", qddr)?);
-        self.inner
-            .full_regressor_into(&q, &qd, &qdr, &qddr, &mut self.y_full)
+        st.inner
+            .full_regressor_into(&q, &qd, &qdr, &qddr, &mut st.y_full)
             .or_raise(py)?;
-        Ok(conv::matrix_out(py, &self.y_full))
+        Ok(conv::matrix_out(py, &st.y_full))
     }
 
     /// The full parameter vector π (90,), so that ``full_regressor(...) @ parameters()`` is
     /// the Slotine–Li torque.
     fn parameters<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        conv::vector_out(py, &self.inner.model().params_full())
+        let mut guard = self.state();
+        let st = &mut *guard;
+        conv::vector_out(py, &st.inner.model().params_full())
     }
 
     /// Kinetic energy ½ q̇ᵀ M(q) q̇ (J).
     fn kinetic_energy(
-        &mut self,
+        &self,
         py: Python<'_>,
         q: &Bound<'_, PyAny>,
         qd: &Bound<'_, PyAny>,
     ) -> PyResult<f64> {
+        let mut guard = self.state();
+        let st = &mut *guard;
         let (q, qd) = (Self::read(py, "q", q)?, Self::read(py, "qd", qd)?);
-        self.inner.kinetic_energy(&q, &qd).or_raise(py)
+        st.inner.kinetic_energy(&q, &qd).or_raise(py)
     }
 
     /// Potential energy relative to the ground (J).
-    fn potential_energy(&mut self, py: Python<'_>, q: &Bound<'_, PyAny>) -> PyResult<f64> {
+    fn potential_energy(&self, py: Python<'_>, q: &Bound<'_, PyAny>) -> PyResult<f64> {
+        let mut guard = self.state();
+        let st = &mut *guard;
         let q = Self::read(py, "q", q)?;
-        self.inner.potential_energy(&q).or_raise(py)
+        st.inner.potential_energy(&q).or_raise(py)
     }
 
     /// Swing foot (swing shank tip) position in the world frame (m), shape (3,); [2] is z_sw.
     fn swing_foot_position<'py>(
-        &mut self,
+        &self,
         py: Python<'py>,
         q: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let mut guard = self.state();
+        let st = &mut *guard;
         let q = Self::read(py, "q", q)?;
-        let p = self.inner.swing_foot_position(&q).or_raise(py)?;
+        let p = st.inner.swing_foot_position(&q).or_raise(py)?;
         Ok(conv::vector_out(py, p.as_slice()))
     }
 
     /// Swing foot velocity in the world frame (m/s), shape (3,); [2] is ż_sw.
     fn swing_foot_velocity<'py>(
-        &mut self,
+        &self,
         py: Python<'py>,
         q: &Bound<'py, PyAny>,
         qd: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let mut guard = self.state();
+        let st = &mut *guard;
         let (q, qd) = (Self::read(py, "q", q)?, Self::read(py, "qd", qd)?);
-        let v = self.inner.swing_foot_velocity(&q, &qd).or_raise(py)?;
+        let v = st.inner.swing_foot_velocity(&q, &qd).or_raise(py)?;
         Ok(conv::vector_out(py, v.as_slice()))
     }
 
@@ -329,7 +380,9 @@ impl PyBiped {
     /// ``stance_shank``, ``stance_thigh``, ``trunk``, ``swing_thigh``, ``swing_shank`` and the
     /// frame ``swing_foot`` at the swing shank tip.
     fn to_urdf(&self) -> String {
-        to_urdf(self.inner.params(), self.inner.side())
+        let mut guard = self.state();
+        let st = &mut *guard;
+        to_urdf(st.inner.params(), st.inner.side())
     }
 
     /// M(q) for each row of ``qs`` (N, 9): shape (N, 9, 9).
@@ -340,7 +393,7 @@ impl PyBiped {
     ) -> PyResult<Bound<'py, PyArray3<f64>>> {
         let qs = Self::read_rows(py, "qs", qs)?;
         let rows = qs.rows();
-        let (q, biped) = (qs.as_slice(), &self.inner);
+        let (q, biped) = (qs.as_slice(), &self.snapshot());
         let mut out = vec![0.0; rows * NDOF * NDOF];
         py.detach(|| batch::mass_matrix_batch(biped, q, &mut out))
             .map_err(|e| batch_err(py, &e))?;
@@ -359,7 +412,7 @@ impl PyBiped {
             Self::read_rows(py, "qds", qds)?,
         );
         let rows = Self::same_rows(py, &[("qs", &qs), ("qds", &qds)])?;
-        let (q, qd, biped) = (qs.as_slice(), qds.as_slice(), &self.inner);
+        let (q, qd, biped) = (qs.as_slice(), qds.as_slice(), &self.snapshot());
         let mut out = vec![0.0; rows * NDOF * NDOF];
         py.detach(|| batch::coriolis_matrix_batch(biped, q, qd, &mut out))
             .map_err(|e| batch_err(py, &e))?;
@@ -374,7 +427,7 @@ impl PyBiped {
     ) -> PyResult<Bound<'py, PyArray2<f64>>> {
         let qs = Self::read_rows(py, "qs", qs)?;
         let rows = qs.rows();
-        let (q, biped) = (qs.as_slice(), &self.inner);
+        let (q, biped) = (qs.as_slice(), &self.snapshot());
         let mut out = vec![0.0; rows * NDOF];
         py.detach(|| batch::gravity_batch(biped, q, &mut out))
             .map_err(|e| batch_err(py, &e))?;
@@ -395,7 +448,12 @@ impl PyBiped {
             Self::read_rows(py, "qdds", qdds)?,
         );
         let rows = Self::same_rows(py, &[("qs", &qs), ("qds", &qds), ("qdds", &qdds)])?;
-        let (q, qd, qdd, biped) = (qs.as_slice(), qds.as_slice(), qdds.as_slice(), &self.inner);
+        let (q, qd, qdd, biped) = (
+            qs.as_slice(),
+            qds.as_slice(),
+            qdds.as_slice(),
+            &self.snapshot(),
+        );
         let mut out = vec![0.0; rows * NDOF];
         py.detach(|| batch::inverse_dynamics_batch(biped, q, qd, qdd, &mut out))
             .map_err(|e| batch_err(py, &e))?;
@@ -416,7 +474,12 @@ impl PyBiped {
             Self::read_rows(py, "taus", taus)?,
         );
         let rows = Self::same_rows(py, &[("qs", &qs), ("qds", &qds), ("taus", &taus)])?;
-        let (q, qd, tau, biped) = (qs.as_slice(), qds.as_slice(), taus.as_slice(), &self.inner);
+        let (q, qd, tau, biped) = (
+            qs.as_slice(),
+            qds.as_slice(),
+            taus.as_slice(),
+            &self.snapshot(),
+        );
         let mut out = vec![0.0; rows * NDOF];
         py.detach(|| batch::forward_dynamics_batch(biped, q, qd, tau, &mut out))
             .map_err(|e| batch_err(py, &e))?;
@@ -454,7 +517,7 @@ impl PyBiped {
             qds.as_slice(),
             qdrs.as_slice(),
             qddrs.as_slice(),
-            &self.inner,
+            &self.snapshot(),
         );
         let mut out = vec![0.0; rows * NDOF * NPARAMS];
         py.detach(|| batch::regressor_batch(biped, q, qd, qdr, qddr, &mut out))
@@ -470,7 +533,7 @@ impl PyBiped {
     ) -> PyResult<Bound<'py, PyArray2<f64>>> {
         let qs = Self::read_rows(py, "qs", qs)?;
         let rows = qs.rows();
-        let (q, biped) = (qs.as_slice(), &self.inner);
+        let (q, biped) = (qs.as_slice(), &self.snapshot());
         let mut out = vec![0.0; rows * 3];
         py.detach(|| batch::swing_foot_position_batch(biped, q, &mut out))
             .map_err(|e| batch_err(py, &e))?;
@@ -497,11 +560,13 @@ impl PyBiped {
         Bound<'py, PyArray1<f64>>,
         Bound<'py, PyArray1<f64>>,
     )> {
+        let mut guard = self.state();
+        let st = &mut *guard;
         let (q, qd) = (
             Self::read_state(py, "q", q)?,
             Self::read_state(py, "qd", qd)?,
         );
-        let out = impact_map(self.inner.params(), self.inner.side(), &q, &qd).or_raise(py)?;
+        let out = impact_map(st.inner.params(), st.inner.side(), &q, &qd).or_raise(py)?;
         Ok((
             conv::vector_out(py, &out.q_plus),
             conv::vector_out(py, &out.qd_plus),
@@ -523,11 +588,13 @@ impl PyBiped {
         q: &Bound<'py, PyAny>,
         qd: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyDict>> {
+        let mut guard = self.state();
+        let st = &mut *guard;
         let (q, qd) = (
             Self::read_state(py, "q", q)?,
             Self::read_state(py, "qd", qd)?,
         );
-        let out = impact_map(self.inner.params(), self.inner.side(), &q, &qd).or_raise(py)?;
+        let out = impact_map(st.inner.params(), st.inner.side(), &q, &qd).or_raise(py)?;
         let v = &out.validity;
         let d = PyDict::new(py);
         d.set_item("q_plus", conv::vector_out(py, &out.q_plus))?;
@@ -562,12 +629,14 @@ impl PyBiped {
     /// the order of ``skeleton_names``: stance ankle (the origin), stance knee, stance hip,
     /// pelvis centre, trunk top, swing hip, swing knee, swing foot.
     fn skeleton<'py>(
-        &mut self,
+        &self,
         py: Python<'py>,
         q: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        let mut guard = self.state();
+        let st = &mut *guard;
         let q = Self::read(py, "q", q)?;
-        let pts = biped_dyn::skeleton::skeleton(&mut self.inner, &q).or_raise(py)?;
+        let pts = biped_dyn::skeleton::skeleton(&mut st.inner, &q).or_raise(py)?;
         let flat: Vec<f64> = pts.iter().flat_map(|p| p.iter().copied()).collect();
         conv::batch_vectors_out(py, pts.len(), 3, flat)
     }
@@ -585,10 +654,12 @@ impl PyBiped {
     }
 
     fn __repr__(&self) -> String {
-        let [m1, m2, mt] = self.inner.beta();
+        let mut guard = self.state();
+        let st = &mut *guard;
+        let [m1, m2, mt] = st.inner.beta();
         format!(
             "Biped(masses=[{m1}, {m2}, {mt}], stance={:?})",
-            self.inner.side().name()
+            st.inner.side().name()
         )
     }
 }

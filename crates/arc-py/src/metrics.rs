@@ -2,7 +2,9 @@
 //! released) reduced to their metrics in Rust (`biped_dyn::simulation::run_many`), for sweeps
 //! where whole trajectories would not fit in memory.
 
-use biped_dyn::simulation::{RunMetrics, RunSummary, Setup, plan_all, run_summary_cancellable};
+use biped_dyn::simulation::{
+    RunMetrics, RunSummary, Setup, plan_all_cancellable, run_summary_cancellable,
+};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 use rayon::prelude::*;
@@ -90,7 +92,7 @@ fn summary_dict<'py>(py: Python<'py>, s: &RunSummary) -> PyResult<Bound<'py, PyD
 pub fn run_summaries<'py>(setups: &Bound<'py, PyList>) -> PyResult<Vec<Bound<'py, PyDict>>> {
     let py = setups.py();
     let parsed = read_setups(setups)?;
-    if let Err((i, e)) = py.detach(|| plan_all(&parsed)) {
+    if let Err((i, e)) = detach_interruptible(py, |cancel| plan_all_cancellable(&parsed, cancel))? {
         return Err(setup_err(py, &e, &format!("setups[{i}]: ")));
     }
     let results: Vec<Result<RunSummary, Panic>> = detach_interruptible(py, |cancel| {

@@ -6,7 +6,7 @@
 
 use biped_dyn::cancel::CancelToken;
 use biped_dyn::simulation::{
-    Outcome, Setup, SetupError, SimulationResult, StepRecord, plan_all, run_metrics,
+    Outcome, Setup, SetupError, SimulationResult, StepRecord, plan_all_cancellable, run_metrics,
 };
 use biped_dyn::{NDOF, NPARAMS, Side};
 use numpy::{IntoPyArray, PyArray1};
@@ -194,7 +194,7 @@ pub fn simulate<'py>(setup: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyDict>> 
 pub fn simulate_batch<'py>(setups: &Bound<'py, PyList>) -> PyResult<Vec<Bound<'py, PyDict>>> {
     let py = setups.py();
     let parsed = read_setups(setups)?;
-    if let Err((i, e)) = py.detach(|| plan_all(&parsed)) {
+    if let Err((i, e)) = detach_interruptible(py, |cancel| plan_all_cancellable(&parsed, cancel))? {
         return Err(setup_err(py, &e, &format!("setups[{i}]: ")));
     }
     let results: Vec<Result<SimulationResult, RunError>> = detach_interruptible(py, |cancel| {

@@ -21,7 +21,7 @@ from typing import Any
 
 import numpy as np
 
-from arcbiped import ArcError, InvalidParameterError
+from arcbiped import ArcError, InvalidParameterError, _native
 from arcbiped.sweep.spec import (
     CASES,
     Range,
@@ -208,8 +208,11 @@ def _check_masses(spec: SweepSpec, cell: Cell) -> None:
 
 
 def _validate(setup: Setup, where: str) -> None:
+    """Checks a cell's setup as a run would, before the manifest is written: the native
+    reading with ranges, then the gait planned (``_native.Gait``: planning and the checks
+    against the start state), so no setting fails only once the sweep runs."""
     try:
-        to_setup(setup)
+        _native.Gait(to_setup(setup).to_dict())
     except ArcError as err:
         raise InvalidParameterError(f"{where}: invalid setup: {err}") from err
     except (KeyError, TypeError, ValueError) as err:

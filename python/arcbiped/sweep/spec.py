@@ -450,6 +450,17 @@ def _grid_value(value: Any, where: str) -> Any:
     raise _fail(f"{where}: values must be numbers, booleans, strings or lists of numbers")
 
 
+def _grid_kind(value: Any) -> str:
+    """The type of a grid value as the results table stores it."""
+    if isinstance(value, bool):
+        return "a boolean"
+    if isinstance(value, str):
+        return "a string"
+    if isinstance(value, list):
+        return f"a list of {len(value)} numbers"
+    return "a number"
+
+
 def _parse_grid(value: Any) -> tuple[GridAxis, ...]:
     table = _table(value, "[grid]")
     axes: list[GridAxis] = []
@@ -461,6 +472,12 @@ def _parse_grid(value: Any) -> tuple[GridAxis, ...]:
         if not values:
             raise _fail(f"{where}: empty list of values (the grid would have no cell)")
         vals = tuple(_grid_value(v, where) for v in values)
+        kinds = sorted({_grid_kind(v) for v in vals})
+        if len(kinds) > 1:
+            raise _fail(
+                f"{where}: values of one setting must have one type (every run's row has the "
+                f"same columns), got {' and '.join(kinds)}"
+            )
         if len({canonical_json(v) for v in vals}) != len(vals):
             raise _fail(f"{where}: repeated values {list(vals)!r}")
         axes.append(GridAxis(path, vals))

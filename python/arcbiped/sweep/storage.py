@@ -228,6 +228,16 @@ class Manifest:
     data: Mapping[str, Any]
 
 
+def _own_spec(path: Path, spec_text: str) -> bool:
+    """Whether ``path`` is the ``spec.toml`` a killed start of this same spec left behind."""
+    if path.name != "spec.toml" or not path.is_file():
+        return False
+    try:
+        return path.read_text(encoding="utf-8") == spec_text
+    except (OSError, UnicodeDecodeError):
+        return False
+
+
 def _chunk_name(start: int, stop: int) -> str:
     return f"runs-{start:09d}-{stop:09d}.parquet"
 
@@ -273,7 +283,11 @@ class SweepStore:
         else:
             if root.exists() and not root.is_dir():
                 raise SweepDirectoryError(f"--out {root}: exists and is not a directory")
-            if root.is_dir() and any(root.iterdir()):
+            if root.is_dir():
+                # a start killed before the manifest was written leaves temporaries and this
+                # spec's spec.toml (written just before the manifest): neither holds results
+                remove_stale_temporaries(root)
+            if root.is_dir() and any(not _own_spec(p, spec_text) for p in root.iterdir()):
                 raise SweepDirectoryError(
                     f"--out {root}: the directory is not empty and holds no {MANIFEST}; "
                     "refusing to write a sweep into it"

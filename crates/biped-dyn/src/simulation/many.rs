@@ -44,10 +44,27 @@ pub fn validate_all(setups: &[Setup]) -> Result<(), (usize, SetupError)> {
 /// # Errors
 /// `(index, error)` of the first setup that is invalid or whose gait cannot be planned.
 pub fn plan_all(setups: &[Setup]) -> Result<(), (usize, SetupError)> {
-    validate_all(setups)?;
+    plan_all_cancellable(setups, CancelToken::now())
+}
+
+/// [`plan_all`], stopped when `cancel` is cancelled (the setups not checked yet are then
+/// skipped: the caller must not run the batch).
+///
+/// # Errors
+/// As [`plan_all`].
+pub fn plan_all_cancellable(
+    setups: &[Setup],
+    cancel: CancelToken,
+) -> Result<(), (usize, SetupError)> {
     let planned: Vec<Result<(), SetupError>> = setups
         .par_iter()
-        .map(|s| s.build_gait().map(|_| ()))
+        .map(|s| {
+            if cancel.is_cancelled() {
+                return Ok(());
+            }
+            s.validate()?;
+            s.build_gait().map(|_| ())
+        })
         .collect();
     planned
         .into_iter()

@@ -51,8 +51,8 @@ pub use estimated_impact_map::EstimatedImpactMap;
 pub use hybrid_loop::{HybridPlant, Impact, LoopObserver, Phase, Touchdown, run_hybrid};
 pub use key_error::{KeyError, KeyProblem};
 pub use many::{
-    RunSummary, plan_all, run_many, run_many_cancellable, run_summary, run_summary_cancellable,
-    validate_all,
+    RunSummary, plan_all, plan_all_cancellable, run_many, run_many_cancellable, run_summary,
+    run_summary_cancellable, validate_all,
 };
 pub use metrics::{RunMetrics, StepMetrics, run_metrics};
 pub use outcome::{
