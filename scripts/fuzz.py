@@ -93,11 +93,14 @@ def _paths(tree: Any, prefix: tuple[Any, ...] = ()) -> list[tuple[Any, ...]]:
     return out
 
 
-def _set(tree: Any, path: tuple[Any, ...], value: Any) -> None:
-    node = tree
-    for part in path[:-1]:
-        node = node[part]
-    node[path[-1]] = value
+def _with(tree: Any, path: tuple[Any, ...], value: Any) -> Any:
+    """``tree`` with the entry at ``path`` replaced, copying only the containers on the path
+    (the rest is shared with ``tree``, which is left untouched)."""
+    if not path:
+        return value
+    node = dict(tree) if isinstance(tree, dict) else list(tree)
+    node[path[0]] = _with(node[path[0]], path[1:], value)
+    return node
 
 
 def hostile_value(rng: random.Random) -> Any:
@@ -125,17 +128,17 @@ class Corpus:
 
 def mutated_setup(rng: random.Random, corpus: Corpus) -> dict[str, Any]:
     case = rng.choice(sorted(corpus.setups))
-    tree = copy.deepcopy(corpus.setups[case])
+    tree: Any = corpus.setups[case]
     for _ in range(rng.randint(1, 4)):
         roll = rng.random()
         path = rng.choice(corpus.paths[case])
         try:
             if roll < 0.8:
-                _set(tree, path, hostile_value(rng))
+                tree = _with(tree, path, hostile_value(rng))
             elif roll < 0.9:
-                _set(tree, (*path[:-1], f"unknown_{rng.randint(0, 9)}"), 1.0)
+                tree = _with(tree, (*path[:-1], f"unknown_{rng.randint(0, 9)}"), 1.0)
             else:
-                _set(tree, path, {})
+                tree = _with(tree, path, {})
         except (KeyError, IndexError, TypeError):
             pass  # an earlier mutation replaced a parent: the tree is hostile already
     if rng.random() < 0.05:

@@ -34,26 +34,41 @@ def long_walk() -> dict[str, Any]:
     return {"simulation": {"steps": 10_000, "record_period": 0.01}}
 
 
-@pytest.fixture
-def sigint_later() -> Iterator[Callable[[], float]]:
-    """Starts a timer that sends SIGINT to this process; returns a function giving the
-    monotonic time at which the signal was sent."""
-    if threading.current_thread() is not threading.main_thread():
-        pytest.skip("signals reach the main thread only")
-    sent: list[float] = []
+def sigint_after(delay: float) -> tuple[threading.Timer, list[float]]:
+    """A started timer that sends SIGINT to this process after ``delay`` seconds, and the list
+    that receives the monotonic time it was sent."""
+    timers: list[list[float]] = []  # the send time of the one SIGINT, once sent
 
     def fire() -> None:
         sent.append(time.monotonic())
         os.kill(os.getpid(), signal.SIGINT)
 
-    timer = threading.Timer(SIGINT_DELAY_S, fire)
-    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
+    timer = threading.Timer(delay, fire)
     timer.start()
+    return timer, sent
+
+
+@pytest.fixture
+def python_sigint_handler() -> Iterator[None]:
+    """Python's own SIGINT handler (raising KeyboardInterrupt) for the test."""
+    if threading.current_thread() is not threading.main_thread():
+        pytest.skip("signals reach the main thread only")
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGINT, previous)
+
+
+@pytest.fixture
+def sigint_later(python_sigint_handler: None) -> Iterator[Callable[[], float]]:
+    """SIGINT sent SIGINT_DELAY_S after the test starts; returns a function giving the
+    monotonic time at which it was sent."""
+    timer, sent = sigint_after(SIGINT_DELAY_S)
     try:
         yield lambda: sent[0]
     finally:
         timer.cancel()
-        signal.signal(signal.SIGINT, previous)
 
 
 def lag_after_interrupt(run: Callable[[], object], sent_at: Callable[[], float]) -> float:
@@ -82,7 +97,7 @@ def test_sigint_stops_simulate_batch(sigint_later: Callable[[], float]) -> None:
 
 def test_a_run_after_an_interrupt_is_not_cancelled() -> None:
     # the cancellation reaches the runs in flight only: the next call runs normally
-    r = _native.simulate({"controller": {"case": "computed_torque"}, "simulation": {"steps": 1}})
+    r = _native.simulate({"simulation": {"steps": 1}})
     assert r["outcome"]["kind"] == "completed"
 
 
@@ -92,29 +107,34 @@ name = "interrupted"
 seed = 1
 samples = 4
 [set]
-"simulation.steps" = {steps}
+"simulation.steps" = 1
 [[cases]]
-case = "computed_torque"
+case = "arc"
 [sample.initial]
 position_error = [0.0, 0.05]
+velocity_error = [0.0, 0.1]
 """
 
 
 def test_sigint_during_a_sweep_keeps_the_finished_chunks(
-    tmp_path: Path, sigint_later: Callable[[], float]
+    tmp_path: Path, python_sigint_handler: None
 ) -> None:
     spec = tmp_path / "spec.toml"
-    spec.write_text(SWEEP_SPEC.format(steps=1))
+    spec.write_text(SWEEP_SPEC)
     out = tmp_path / "out"
     finished: list[tuple[int, int]] = []
-    slow = {"first": True}
+    sent: list[float] = []
 
     def batch(setups: list[dict[str, Any]]) -> list[dict[str, Any]]:
-        # the first chunk is a quick real run, every later one a long walk
-        if slow["first"]:
-            slow["first"] = False
+        # the first chunk is a quick real run; the second a long walk, interrupted
+        if not finished:
             return list(_native.run_summaries(setups))
-        return list(_native.run_summaries([long_walk() for _ in setups]))
+        timer, sent = sigint_after(SIGINT_DELAY_S)
+        timers.append(sent)
+        try:
+            return list(_native.run_summaries([long_walk() for _ in setups]))
+        finally:
+            timer.cancel()
 
     def run() -> None:
         run_sweep(
@@ -127,7 +147,7 @@ def test_sigint_during_a_sweep_keeps_the_finished_chunks(
             after_chunk=lambda a, b: finished.append((a, b)),
         )
 
-    lag = lag_after_interrupt(run, sigint_later)
+    lag = lag_after_interrupt(run, lambda: timers[0][0])
     assert lag < INTERRUPT_LAG_LIMIT_S
     assert finished == [(0, 1)]
     chunks = sorted(p.name for p in (out / "chunks").iterdir())
@@ -145,7 +165,7 @@ def test_a_crawling_run_is_a_budget_exceeded_row_in_a_batch() -> None:
             "budget": {"rhs_evals_per_step": 20_000},
         }
     }
-    normal = {"controller": {"case": "computed_torque"}, "simulation": {"steps": 1}}
+    normal = {"simulation": {"steps": 1}}
     rows = _native.run_summaries([crawling, normal])
     assert [r["outcome"] for r in rows] == ["budget_exceeded", "completed"]
     assert "budget" in rows[0]["message"]
