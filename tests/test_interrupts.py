@@ -37,7 +37,7 @@ def long_walk() -> dict[str, Any]:
 def sigint_after(delay: float) -> tuple[threading.Timer, list[float]]:
     """A started timer that sends SIGINT to this process after ``delay`` seconds, and the list
     that receives the monotonic time it was sent."""
-    timers: list[list[float]] = []  # the send time of the one SIGINT, once sent
+    sent: list[float] = []
 
     def fire() -> None:
         sent.append(time.monotonic())
@@ -123,7 +123,7 @@ def test_sigint_during_a_sweep_keeps_the_finished_chunks(
     spec.write_text(SWEEP_SPEC)
     out = tmp_path / "out"
     finished: list[tuple[int, int]] = []
-    sent: list[float] = []
+    timers: list[list[float]] = []  # the send time of the one SIGINT, once sent
 
     def batch(setups: list[dict[str, Any]]) -> list[dict[str, Any]]:
         # the first chunk is a quick real run; the second a long walk, interrupted
