@@ -94,7 +94,8 @@ def random_tree(rng: random.Random) -> dict[str, Any]:
     gains = tree["controller"]["gains"]
     gains["phi"] = rng.uniform(1.0, 50.0)
     gains["k_xi"] = [[rng.uniform(10, 60) if i == j else 0.0 for j in range(9)] for i in range(9)]
-    gains["beta_hat0"] = [rng.uniform(0.3, 3.0) for _ in range(3)]
+    # inside the paper's box [β_min, β_max] (an estimate outside it is refused)
+    gains["beta_hat0"] = [rng.uniform(0.3, 2.2) for _ in range(3)]
     if rng.random() < 0.5:
         tree["controller"]["torque_limit"] = rng.uniform(20.0, 90.0)
     tree["robot"] = {"masses": [rng.uniform(0.3, 0.5), rng.uniform(0.6, 1.0), rng.uniform(4, 6)]}
@@ -193,7 +194,7 @@ def test_numpy_values_are_accepted() -> None:
         (
             {"simulation": {"integrator": {"rtol": -1e-8}}},
             arcbiped.InvalidParameterError,
-            "simulation.integrator.rtol: expected a positive number",
+            "simulation.integrator.rtol: expected a tolerance in [1e-14, 0.1], got -1e-8",
         ),
         (
             {"simulation": {"initial": {"position_error": [0.1, 0.2]}}},
