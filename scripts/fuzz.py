@@ -208,8 +208,15 @@ class Report:
     by_target: Counter[str] = field(default_factory=Counter)
 
 
-def run(executions: int, seed: int, hang_s: float, weights: dict[str, float]) -> Report:
-    """``executions`` fuzz executions from ``seed`` (see the module doc)."""
+def run(
+    executions: int,
+    seed: int,
+    hang_s: float,
+    weights: dict[str, float],
+    progress_every: int = 0,
+) -> Report:
+    """``executions`` fuzz executions from ``seed`` (see the module doc); every
+    ``progress_every`` executions (0: never) a progress line is printed."""
     corpus = Corpus.build()
     biped = _native.Biped()
     targets: dict[str, Callable[[random.Random], None]] = {
@@ -236,6 +243,12 @@ def run(executions: int, seed: int, hang_s: float, weights: dict[str, float]) ->
             report.findings.append(f"execution {i} ({target}, seed {seed}): took {elapsed:.1f} s")
         report.executions += 1
         report.by_target[target] += 1
+        if progress_every and report.executions % progress_every == 0:
+            print(
+                f"progress: {report.executions} executions, {len(report.findings)} findings, "
+                f"slowest {report.slowest:.2f} s",
+                flush=True,
+            )
     return report
 
 
@@ -248,12 +261,13 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--executions", type=int, default=100_000)
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--hang", type=float, default=10.0, help="seconds that count as a hang")
+    p.add_argument("--progress", type=int, default=10_000, help="executions per progress line")
     a = p.parse_args(argv)
     start = time.monotonic()
-    report = run(a.executions, a.seed, a.hang, DEFAULT_WEIGHTS)
+    report = run(a.executions, a.seed, a.hang, DEFAULT_WEIGHTS, a.progress)
     wall = time.monotonic() - start
     for f in report.findings:
-        print(f)
+        print(f, flush=True)
     print(
         f"{report.executions} executions in {wall:.0f} s ({dict(report.by_target)}), "
         f"{report.typed_errors} typed errors, {len(report.findings)} findings, "

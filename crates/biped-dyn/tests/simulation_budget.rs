@@ -27,6 +27,9 @@ fn failure_kind(setup: &Setup) -> FailureKind {
     }
 }
 
+/// A change to a setup.
+type Edit = Box<dyn Fn(&mut Setup)>;
+
 fn key_of(err: SetupError) -> String {
     match err {
         SetupError::Key(k) => k.path,
@@ -120,7 +123,7 @@ fn a_cancelled_run_ends_at_once() {
 #[test]
 fn settings_that_allocate_or_never_end_are_refused_with_their_key() {
     let paper = || Setup::paper(ControllerCase::Arc);
-    let cases: Vec<(&str, Box<dyn Fn(&mut Setup)>)> = vec![
+    let cases: Vec<(&str, Edit)> = vec![
         (
             "gait.fit_samples",
             Box::new(|s| s.gait.options.plan.fit_samples = 1_000_000_000),

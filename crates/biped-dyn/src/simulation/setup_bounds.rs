@@ -137,7 +137,7 @@ pub fn check_setup_ranges(setup: &Setup) -> Result<(), KeyError> {
         * setup.gait.spec.step_period
         * setup.gait.options.phase_range.max.max(1.0);
     let rows = duration / sim.record_period;
-    if !(rows <= MAX_RECORDED_ROWS) {
+    if rows.is_nan() || rows > MAX_RECORDED_ROWS {
         return Err(KeyError::range(
             "simulation.record_period",
             &format!(
