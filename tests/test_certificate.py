@@ -24,7 +24,7 @@ from arcbiped import (
     scan_gains,
 )
 from arcbiped.certificate import gains_with
-from arcbiped.config import InitialCondition, SimulationSetup
+from arcbiped.config import FailureLimits, InitialCondition, RunBudget, SimulationSetup
 
 
 @pytest.fixture(scope="module")
@@ -239,7 +239,14 @@ def test_invalid_setups_raise_the_right_errors() -> None:
 
 def test_a_run_without_an_impact_is_a_simulation_error() -> None:
     base = arcbiped.paper_setup("arc")
-    sim = dataclasses.replace(base.simulation, initial=InitialCondition(0.15, 1.5, 0.3))
+    # 1.5 rad on every joint starts the hip near the ground: with the fall guard off (it could
+    # never fire there) and a small budget the run ends inside its first step
+    sim = dataclasses.replace(
+        base.simulation,
+        initial=InitialCondition(0.15, 1.5, 0.3),
+        limits=FailureLimits(min_hip_height=-1.0),
+        budget=RunBudget(rhs_evals_per_step=50_000),
+    )
     with pytest.raises(SimulationError, match="completed no step") as info:
         certify(base.replace(simulation=sim))
     assert isinstance(info.value, ArcError)

@@ -3,10 +3,10 @@
 The classes (:class:`RobotSpec`, :class:`GaitSpec`, :class:`ControllerSpec`,
 :class:`GainsSpec`, :class:`UncertaintySpec`, :class:`NoiseSpec`, :class:`SimulationSpec` with
 :class:`Dopri5` / :class:`Radau5` / :class:`Rk4`, :class:`Continuous` / :class:`Sampled`,
-:class:`FailureLimits`, :class:`InitialCondition`) are generated from the Rust setup types
-(``arcbiped/setup_types.py``, ``python -m arcbiped._codegen``): field names, types, docs and
-the paper's defaults have one definition, in Rust. Reading, defaulting and checking a setup
-is the native core's (``_native.normalize_setup``); this module only converts.
+:class:`FailureLimits`, :class:`InitialCondition`, :class:`RunBudget`) are generated from the
+Rust setup types (``arcbiped/setup_types.py``, ``python -m arcbiped._codegen``): field names,
+types, docs and the paper's defaults have one definition, in Rust. Reading, defaulting and
+checking a setup is the native core's (``_native.normalize_setup``); this module only converts.
 
 Dict / TOML schema: the section and key names are the fields of the classes (``[robot]``,
 ``[gait]``, ``[controller]``, ``[controller.gains]``, ``[uncertainty]``, ``[noise]``,
@@ -54,6 +54,7 @@ from arcbiped.setup_types import (
     Radau5,
     Rk4,
     RobotSpec,
+    RunBudget,
     Sampled,
     Setup,
     SimulationSpec,
@@ -81,6 +82,7 @@ __all__ = [
     "Radau5",
     "Rk4",
     "RobotSpec",
+    "RunBudget",
     "Sampled",
     "SimulationSetup",
     "SimulationSpec",
