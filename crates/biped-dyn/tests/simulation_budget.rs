@@ -2,14 +2,15 @@
 //! would crawl or never end into a structured outcome (`budget_exceeded`,
 //! `step_size_underflow`, `cancelled`) with its time, step and state; settings whose run could
 //! never end or never fail honestly are refused before the run, naming their key.
+//! Cancellation is tested in `simulation_cancel.rs` (its request reaches every run of the
+//! process, so it has a test binary of its own).
 #![allow(clippy::print_stdout, reason = "tests print the measured values")]
 
 use std::time::{Duration, Instant};
 
-use biped_dyn::cancel::{CancelToken, request_cancel};
 use biped_dyn::simulation::{
     ControlTiming, ControllerCase, FailureKind, IntegratorChoice, Outcome, RunBudget, Setup,
-    SetupError, run_many_cancellable,
+    SetupError,
 };
 
 fn failure_kind(setup: &Setup) -> FailureKind {
@@ -91,33 +92,6 @@ fn an_adaptive_step_below_min_step_is_a_step_size_underflow() {
     setup.simulation.steps = 1;
     setup.simulation.budget.min_step = 1e-3;
     assert_eq!(failure_kind(&setup), FailureKind::StepSizeUnderflow);
-}
-
-#[test]
-fn a_cancelled_run_ends_at_once() {
-    let mut setup = Setup::paper(ControllerCase::Arc);
-    setup.simulation.steps = 10_000;
-    setup.simulation.record_period = 0.01;
-    let token = CancelToken::now();
-    let canceller = std::thread::spawn(|| {
-        std::thread::sleep(Duration::from_millis(300));
-        request_cancel();
-        Instant::now()
-    });
-    let r = setup.run_cancellable(token).unwrap();
-    let requested = canceller.join().unwrap();
-    let lag = requested.elapsed();
-    println!(
-        "stopped {lag:?} after the request, {} steps done",
-        r.steps.len()
-    );
-    let Outcome::Failed(f) = &r.outcome else {
-        panic!("a 10 000-step walk cannot complete in 0.3 s");
-    };
-    assert_eq!(f.kind, FailureKind::Cancelled);
-    // a batch started with a cancelled token runs nothing
-    let summaries = run_many_cancellable(&[setup.clone(), setup], token);
-    assert!(summaries.iter().all(|s| s.metrics.outcome == "cancelled"));
 }
 
 #[test]
