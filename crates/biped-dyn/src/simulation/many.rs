@@ -11,6 +11,7 @@ use rayon::prelude::*;
 use super::metrics::{RunMetrics, run_metrics};
 use super::outcome::Outcome;
 use super::setup::{Setup, SetupError};
+use crate::cancel::CancelToken;
 use crate::integrator::Stats;
 
 /// The summary of one run of a batch.
@@ -43,10 +44,27 @@ pub fn validate_all(setups: &[Setup]) -> Result<(), (usize, SetupError)> {
 /// # Errors
 /// `(index, error)` of the first setup that is invalid or whose gait cannot be planned.
 pub fn plan_all(setups: &[Setup]) -> Result<(), (usize, SetupError)> {
-    validate_all(setups)?;
+    plan_all_cancellable(setups, CancelToken::now())
+}
+
+/// [`plan_all`], stopped when `cancel` is cancelled (the setups not checked yet are then
+/// skipped: the caller must not run the batch).
+///
+/// # Errors
+/// As [`plan_all`].
+pub fn plan_all_cancellable(
+    setups: &[Setup],
+    cancel: CancelToken,
+) -> Result<(), (usize, SetupError)> {
     let planned: Vec<Result<(), SetupError>> = setups
         .par_iter()
-        .map(|s| s.build_gait().map(|_| ()))
+        .map(|s| {
+            if cancel.is_cancelled() {
+                return Ok(());
+            }
+            s.validate()?;
+            s.build_gait().map(|_| ())
+        })
         .collect();
     planned
         .into_iter()
@@ -57,7 +75,14 @@ pub fn plan_all(setups: &[Setup]) -> Result<(), (usize, SetupError)> {
 /// Runs one setup to its summary; planning failures become a model-failure summary.
 #[must_use]
 pub fn run_summary(setup: &Setup) -> RunSummary {
-    match setup.run() {
+    run_summary_cancellable(setup, CancelToken::now())
+}
+
+/// [`run_summary`], stopped when `cancel` is cancelled (the summary's outcome is then
+/// `cancelled`).
+#[must_use]
+pub fn run_summary_cancellable(setup: &Setup, cancel: CancelToken) -> RunSummary {
+    match setup.run_cancellable(cancel) {
         Ok(result) => {
             let (failure_t, message) = match &result.outcome {
                 Outcome::Completed => (f64::NAN, String::new()),
@@ -96,5 +121,15 @@ pub fn run_summary(setup: &Setup) -> RunSummary {
 /// Runs every setup in parallel on the current rayon pool; results in input order.
 #[must_use]
 pub fn run_many(setups: &[Setup]) -> Vec<RunSummary> {
-    setups.par_iter().map(run_summary).collect()
+    run_many_cancellable(setups, CancelToken::now())
+}
+
+/// [`run_many`], stopped when `cancel` is cancelled: runs in flight end as `cancelled` and
+/// runs not started yet are not run (their summaries are `cancelled` too).
+#[must_use]
+pub fn run_many_cancellable(setups: &[Setup], cancel: CancelToken) -> Vec<RunSummary> {
+    setups
+        .par_iter()
+        .map(|s| run_summary_cancellable(s, cancel))
+        .collect()
 }
