@@ -252,6 +252,42 @@ impl<M: LinearInParameters + Send> SharedLaw<M> {
         Ok(())
     }
 
+    /// Everything the law's torque is built from at (q, q̇, reference, state), after checking
+    /// the output lengths: e, ė, the compensator's y_c, q̇_r, q̈_r and ξ, Y(q, q̇, q̇_r, q̈_r)
+    /// and f0, β̂ and β̂_used, ‖Y‖_F.
+    fn load_sample(
+        &mut self,
+        q: &[f64],
+        qd: &[f64],
+        reference: &ReferenceSample<'_>,
+        state: &[f64],
+        u: &[f64],
+        state_dot: &[f64],
+    ) -> Result<(), ControlError> {
+        let n = self.n;
+        self.load_errors(q, qd, reference, state)?;
+        check_slice("u", u, n)?;
+        check_slice("state_dot", state_dot, self.state_len())?;
+        self.comp.evaluate(
+            &state[..n],
+            self.e.as_slice(),
+            self.ed.as_slice(),
+            reference.qd,
+            reference.qdd,
+        )?;
+        self.model.regressor_into(
+            q,
+            qd,
+            self.comp.qd_r(),
+            self.comp.qdd_r(),
+            &mut self.y,
+            &mut self.f0,
+        )?;
+        self.load_estimate(state)?;
+        self.y_norm = self.y.norm();
+        Ok(())
+    }
+
     /// Loads β̂ raw from the state (or β̂(0)) and β̂_used = π(β̂) or β̂.
     fn load_estimate(&mut self, state: &[f64]) -> Result<(), ControlError> {
         if self.adapts() {
@@ -304,26 +340,7 @@ impl<M: LinearInParameters + Send> Controller for SharedLaw<M> {
         state_dot: &mut [f64],
     ) -> Result<(), ControlError> {
         let n = self.n;
-        self.load_errors(q, qd, reference, state)?;
-        check_slice("u", u, n)?;
-        check_slice("state_dot", state_dot, self.state_len())?;
-        self.comp.evaluate(
-            &state[..n],
-            self.e.as_slice(),
-            self.ed.as_slice(),
-            reference.qd,
-            reference.qdd,
-        )?;
-        self.model.regressor_into(
-            q,
-            qd,
-            self.comp.qd_r(),
-            self.comp.qdd_r(),
-            &mut self.y,
-            &mut self.f0,
-        )?;
-        self.load_estimate(state)?;
-        self.y_norm = self.y.norm();
+        self.load_sample(q, qd, reference, state, u, state_dot)?;
         let xi = self.comp.xi_vec();
         self.robust_eval = match &self.robust {
             Some(r) => {

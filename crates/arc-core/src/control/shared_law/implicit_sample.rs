@@ -35,10 +35,9 @@ use nalgebra::{DMatrix, DVector};
 use super::SharedLaw;
 use crate::LinearInParameters;
 use crate::control::adaptive_robust::{adaptation_rate, arc_torque};
-use crate::control::checks::check_slice;
 use crate::control::{
-    CompensatorStep, ControlError, Controller, ImplicitRobustSolver, ImplicitSolveStats,
-    ReferenceSample, SampleSpec,
+    CompensatorStep, ControlError, ImplicitRobustSolver, ImplicitSolveStats, ReferenceSample,
+    SampleSpec,
 };
 
 /// Buffers of the implicit sample (n joints, p parameters).
@@ -199,26 +198,7 @@ impl<M: LinearInParameters + Send> SharedLaw<M> {
                 format!("expected a positive number, got {prediction_scale}"),
             ));
         }
-        self.load_errors(q, qd, reference, state)?;
-        check_slice("u", u, n)?;
-        check_slice("state_rate", state_rate, self.state_len())?;
-        self.comp.evaluate(
-            &state[..n],
-            self.e.as_slice(),
-            self.ed.as_slice(),
-            reference.qd,
-            reference.qdd,
-        )?;
-        self.model.regressor_into(
-            q,
-            qd,
-            self.comp.qd_r(),
-            self.comp.qdd_r(),
-            &mut self.y,
-            &mut self.f0,
-        )?;
-        self.load_estimate(state)?;
-        self.y_norm = self.y.norm();
+        self.load_sample(q, qd, reference, state, u, state_rate)?;
         let sampler = self
             .implicit
             .get_or_insert_with(|| Box::new(ImplicitSampler::new(n, p)));
