@@ -28,7 +28,10 @@ BAD_FILES = {
         ["controller.gains.phi", "expected a number"],
     ),
     "bad value": ("[controller.gains]\nphi = -1.0\n", ["controller.gains.phi", "> 0", "-1"]),
-    "zero steps": ("[simulation]\nsteps = 0\n", ["simulation.steps", "at least 1", "0"]),
+    "zero steps": (
+        "[simulation]\nsteps = 0\n",
+        ["simulation.steps", "an integer in [1, 10000]", "0"],
+    ),
     "unknown key": ("[controller.gains]\nphy = 1.0\n", ["phy"]),
     "experiment steps": ("[experiment]\nsteps = 0\n", ["experiment.steps", "≥ 1"]),
 }

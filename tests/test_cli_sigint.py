@@ -28,7 +28,7 @@ TINY = ROOT / "examples" / "sweeps" / "tiny.toml"
 GUARD = 120.0
 #: Steps of the interrupted runs: hours of work, so a run that is not cancelled trips the
 #: guard (a run in flight that ignored the interrupt would otherwise finish and exit).
-LONG = "20000"
+LONG = "10000"
 
 
 def _env() -> dict[str, str]:

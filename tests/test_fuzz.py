@@ -108,8 +108,9 @@ def test_hurwitz_compensator_gains_end(b_c: float) -> None:
 
 
 def test_a_crawling_start_ends_as_a_structured_outcome() -> None:
-    # 3 rad on every joint took 237 s and 26 M evaluations for one step
+    # 3 rad on every joint took 237 s and 26 M evaluations for one step (DOPRI5)
     setup = sim(
+        integrator={"method": "dopri5", "rtol": 1e-8, "atol": 1e-10},
         initial={"position_error": 3.0},
         limits={"min_hip_height": -1.0},
         budget={"rhs_evals_per_step": 30_000},

@@ -160,6 +160,7 @@ def test_a_crawling_run_is_a_budget_exceeded_row_in_a_batch() -> None:
     crawling = {
         "simulation": {
             "steps": 1,
+            "integrator": {"method": "dopri5", "rtol": 1e-8, "atol": 1e-10},
             "initial": {"position_error": 3.0},
             "limits": {"min_hip_height": -1.0},
             "budget": {"rhs_evals_per_step": 20_000},

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 import arcbiped
-from arcbiped import _native
+from arcbiped import _native, setup_types
 
 VALUE_ERRORS = [
     arcbiped.ShapeError,
@@ -46,7 +46,8 @@ def test_exceptions_pickle(cls: type[Exception]) -> None:
     assert str(err) == "boom"
 
 
-#: Public names implemented in Python (the typed front end over the native calls).
+#: Public names implemented in Python (the typed front end over the native calls), besides the
+#: generated setup classes (``arcbiped.setup_types``).
 PYTHON_NAMES = {
     "Certificate",
     "CertificateOptions",
@@ -76,7 +77,7 @@ def test_public_names() -> None:
     for name in arcbiped.__all__:
         if name in NATIVE_LISTS:
             assert getattr(arcbiped, name) == tuple(NATIVE_LISTS[name]()), name
-        elif name in PYTHON_NAMES:
+        elif name in PYTHON_NAMES or name in setup_types.__all__:
             assert getattr(arcbiped, name).__module__.startswith("arcbiped."), name
         else:
             assert getattr(arcbiped, name) is getattr(_native, name)

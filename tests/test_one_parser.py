@@ -82,7 +82,7 @@ def test_python_and_native_readers_agree(d: dict[str, Any]) -> None:
 def test_an_integrator_section_without_tolerances_reads_the_same() -> None:
     # the paper's method: its tolerances are the defaults; another method has no default
     # tolerances to take, and both readers say so the same way
-    same_method = {"simulation": {"integrator": {"method": "dopri5"}}}
+    same_method = {"simulation": {"integrator": {"method": "radau5"}}}
     assert SimulationSetup.from_dict(same_method).to_dict() == _native.normalize_setup(same_method)
-    other = {"simulation": {"integrator": {"method": "radau5"}}}
+    other = {"simulation": {"integrator": {"method": "dopri5"}}}
     assert _python_view(other) == _native_view(other) == InvalidParameterError
