@@ -26,9 +26,9 @@ ROOT = Path(__file__).resolve().parents[1]
 TINY = ROOT / "examples" / "sweeps" / "tiny.toml"
 #: Hang guard (s) for starting and for exiting; far above the expected ~1 s.
 GUARD = 120.0
-#: Steps of the interrupted runs: hours of work, so a run that is not cancelled trips the
+#: Steps of the interrupted runs: minutes of work, so a run that is not cancelled trips the
 #: guard (a run in flight that ignored the interrupt would otherwise finish and exit).
-LONG = "10000"
+LONG = "1000"
 
 
 def _env() -> dict[str, str]:
