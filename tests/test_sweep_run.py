@@ -7,6 +7,7 @@ refusal of a foreign directory, the CLI, and the real simulation when it is buil
 
 from __future__ import annotations
 
+import json
 import os
 import signal
 import subprocess
@@ -43,11 +44,13 @@ def fakes(monkeypatch: pytest.MonkeyPatch) -> None:
     sweep_fakes.install(monkeypatch)
 
 
-def read_outputs(out: Path) -> tuple[pa.Table, str, str]:
+def read_outputs(out: Path) -> tuple[pa.Table, str, str, str, str]:
     return (
         pq.read_table(out / "results.parquet"),
         (out / "summary.csv").read_text(),
-        (out / "summary.md").read_text(),
+        (out / "metrics.md").read_text(),
+        (out / "metrics.json").read_text(),
+        (out / "config.toml").read_text(),
     )
 
 
@@ -242,6 +245,14 @@ def test_cli_sweep(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     assert table.column("run_index").to_pylist() == list(range(12))
     assert (out / "manifest.json").exists()
     assert (out / "spec.toml").read_text() == TINY.read_text()
+    # the files every command writes: its metrics (one row per cell) and its config
+    assert (out / "config.toml").read_text() == TINY.read_text()
+    metrics = json.loads((out / "metrics.json").read_text())
+    assert (metrics["experiment"], metrics["runs"]) == ("sweep", 12)
+    assert [c["cell"] for c in metrics["cells"]] == list(range(len(metrics["cells"])))
+    md = (out / "metrics.md").read_text()
+    assert md.startswith("# Sweep summary: ")
+    assert "| cell | label |" in md
     bad = tmp_path / "bad.toml"
     bad.write_text(TINY.read_text().replace("samples = 3", "samples = -3"))
     assert main(["sweep", str(bad), "--out", str(tmp_path / "b"), "--no-progress"]) == 2

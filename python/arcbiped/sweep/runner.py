@@ -26,7 +26,7 @@ import arcbiped
 from arcbiped import ArcError, InvalidParameterError
 from arcbiped.sweep.sampling import Plan, build_plan, input_row, to_setup
 from arcbiped.sweep.spec import SweepSpec, load_spec
-from arcbiped.sweep.storage import SweepStore, chunk_table
+from arcbiped.sweep.storage import SweepStore, atomic_write_text, chunk_table
 from arcbiped.sweep.summary import SummaryFiles, write_summary
 
 BatchFn = Callable[[list[dict[str, Any]]], list[dict[str, Any]]]
@@ -195,6 +195,8 @@ def run_sweep(
         raise ArcError(f"{out}: {results.num_rows} of {plan.total_runs} runs on disk")
     results_path = store.write_results(results)
     summary = write_summary(results, plan, store.root, figures=figures)
+    if text:
+        atomic_write_text(store.root / "config.toml", text)
     return SweepResult(
         out=store.root,
         results=results,

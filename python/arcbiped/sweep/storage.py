@@ -6,7 +6,7 @@ Layout of ``DIR`` (``docs/sweeps.md``)::
     spec.toml              the spec file as given
     chunks/runs-SSSSSSSSS-EEEEEEEEE.parquet   runs [S, E), one file per finished chunk
     results.parquet        every run, sorted by run_index (written at the end)
-    summary.md/.csv, figures/*.png|pdf
+    metrics.md/.json, summary.csv, config.toml (the spec again), figures/*.png|pdf
 
 Every file is written to a hidden temporary file in its final directory, flushed and
 fsync'ed, then ``os.replace``'d over its name, and the directory is fsync'ed: a file either

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import csv
 import io
+import json
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -51,6 +52,7 @@ _Z95 = 1.959963984540054
 @dataclass(frozen=True)
 class SummaryFiles:
     markdown: Path
+    json: Path
     csv: Path
     figures: tuple[Path, ...]
 
@@ -260,15 +262,35 @@ def _save(fig: Figure, directory: Path, name: str) -> list[Path]:
     return paths
 
 
+def to_json(rows: Sequence[dict[str, Any]], plan: Plan) -> str:
+    """The per-cell rows as strict JSON (a value that does not exist is null)."""
+
+    def plain(value: Any) -> Any:
+        if isinstance(value, float) and not math.isfinite(value):
+            return None
+        return value.item() if isinstance(value, np.generic) else value
+
+    doc = {
+        "experiment": "sweep",
+        "name": plan.spec.name,
+        "runs": plan.total_runs,
+        "cells": [{k: plain(v) for k, v in row.items()} for row in rows],
+    }
+    return json.dumps(doc, indent=2, allow_nan=False, ensure_ascii=False) + "\n"
+
+
 def write_summary(results: pa.Table, plan: Plan, out: Path, figures: bool = True) -> SummaryFiles:
-    """Writes ``summary.md``, ``summary.csv`` and (``figures``) ``figures/*.png|pdf``."""
+    """Writes ``metrics.md`` and ``metrics.json`` (the per-cell rows, as every command's
+    metrics files), ``summary.csv`` and (``figures``) ``figures/*.png|pdf``."""
     rows = summary_rows(results, plan)
-    md = out / "summary.md"
+    md = out / "metrics.md"
+    json_path = out / "metrics.json"
     csv_path = out / "summary.csv"
     atomic_write_text(md, to_markdown(rows, plan.spec.name, plan.spec.description))
+    atomic_write_text(json_path, to_json(rows, plan))
     atomic_write_text(csv_path, to_csv(rows))
     if not figures:
-        return SummaryFiles(md, csv_path, ())
+        return SummaryFiles(md, json_path, csv_path, ())
     fig_dir = out / "figures"
     remove_stale_temporaries(fig_dir)
     paths = [
@@ -296,4 +318,4 @@ def write_summary(results: pa.Table, plan: Plan, out: Path, figures: bool = True
             "parameter_error",
         ),
     ]
-    return SummaryFiles(md, csv_path, tuple(paths))
+    return SummaryFiles(md, json_path, csv_path, tuple(paths))
