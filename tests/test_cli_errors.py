@@ -14,12 +14,13 @@ import pytest
 
 import arcbiped
 from arcbiped.cli import build_parser, main
+from urdf_robots import urdf_path
 
 ROOT = Path(__file__).resolve().parents[1]
 TINY = ROOT / "examples" / "sweeps" / "tiny.toml"
 
 #: Every subcommand that reads a setup through --config.
-CONFIG_COMMANDS = ("fig3", "fig4", "compare", "walk", "certify")
+CONFIG_COMMANDS = ("fig3", "fig4", "compare", "walk", "certify", "rates")
 #: (file content, what the one line must name besides the file).
 BAD_FILES = {
     "malformed": ("[controller\ncase = 'arc'\n", ["not valid TOML", "line 1"]),
@@ -87,6 +88,8 @@ def test_a_missing_config_file_and_an_out_that_is_a_file(
         (["compare", "--steps", "two"], "--steps"),
         (["walk", "--steps", "0"], "--steps"),
         (["certify", "--steps", "0"], "--steps"),
+        (["rates", "--steps", "0"], "--steps"),
+        (["fig3", "--rate", "-1"], "--rate"),
         (["fig3", "--rapier-dt", "0"], "--rapier-dt"),
         (["sweep", str(TINY), "--chunk-size", "0"], "--chunk-size"),
         (["results", "--long-steps", "0"], "--long-steps"),
@@ -182,3 +185,34 @@ def test_the_readme_lists_every_command() -> None:
         if name != "version":
             assert f"\narcbiped {name} " in readme, name
     assert "arcbiped --version" in readme
+
+
+def test_track_bad_input_is_one_line_exit_2_and_creates_nothing(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    ur5 = str(urdf_path("ur_description/urdf/ur5_robot.urdf"))
+    cfg = tmp_path / "c.toml"
+    cfg.write_text("[gains]\nphi = -1\n")
+    cases = [
+        (["--urdf", str(tmp_path / "nope.urdf")], "nope.urdf"),
+        (["--urdf", ur5, "--config", str(cfg)], f"{cfg}: gains.phi: expected a positive"),
+        (["--urdf", ur5, "--config", str(TINY)], f"{TINY}: sweep: unknown field"),
+        (["--urdf", ur5, "--controllers", "arc,pd"], "controllers: expected"),
+    ]
+    for argv, words in cases:
+        out = tmp_path / "o"
+        assert main(["track", *argv, "--out", str(out)]) == 2
+        assert words in _one_line(capsys, "track")
+        assert not out.exists()
+
+
+def test_track_reads_the_config_it_wrote(tmp_path: Path) -> None:
+    ur5 = str(urdf_path("ur_description/urdf/ur5_robot.urdf"))
+    cfg = tmp_path / "c.toml"
+    cfg.write_text('controllers = ["arc"]\nduration = 0.1\n')
+    first, second = tmp_path / "a", tmp_path / "b"
+    assert main(["track", "--urdf", ur5, "--out", str(first), "--config", str(cfg)]) == 0
+    written = first / "config.toml"
+    assert main(["track", "--urdf", ur5, "--out", str(second), "--config", str(written)]) == 0
+    assert (second / "config.toml").read_text() == written.read_text()
+    assert (second / "metrics.json").read_text() == (first / "metrics.json").read_text()

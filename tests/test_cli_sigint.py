@@ -84,6 +84,7 @@ def _no_temporaries(folder: Path) -> None:
         ("compare", ["--steps", LONG], f"arcbiped compare: {LONG} steps"),
         ("walk", ["--steps", LONG], "running walk"),
         ("certify", ["--steps", LONG], "certifying"),
+        ("rates", ["--steps", LONG], f"arcbiped rates: {LONG} steps"),
     ],
 )
 def test_ctrl_c_stops_an_experiment(

@@ -10,7 +10,6 @@ row per controller, with the final estimates, their true values and boxes) and
 
 from __future__ import annotations
 
-import sys
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -21,12 +20,8 @@ import tomli_w
 from arcbiped import Robot
 from arcbiped.config import write_atomic
 from arcbiped.experiments.common import write_json, write_text
+from arcbiped.experiments.config_file import in_file, read_toml
 from arcbiped.tracking import CONTROLLERS, TrackingResult, track_many, tracking_setup
-
-if sys.version_info >= (3, 11):
-    import tomllib
-else:  # pragma: no cover
-    import tomli as tomllib
 
 #: The controllers compared when neither the config nor the command line names any.
 DEFAULT_CONTROLLERS = ("arc", "ac", "rc")
@@ -45,13 +40,38 @@ class TrackReport:
         return all(r.completed for r in self.results.values())
 
 
+def check_controllers(controllers: Sequence[str]) -> None:
+    """:raises InvalidParameterError: an empty list or an unknown controller."""
+    from arcbiped import InvalidParameterError
+
+    unknown = [c for c in controllers if c not in CONTROLLERS]
+    if unknown or not controllers:
+        raise InvalidParameterError(
+            f"controllers: expected a non-empty list from {list(CONTROLLERS)}, "
+            f"got {list(controllers)}"
+        )
+
+
 def read_config(path: str | Path | None) -> tuple[dict[str, Any], tuple[str, ...]]:
-    """The setup and the controllers of a config file (``None``: every default)."""
+    """The setup and the controllers of a config file (``None``: every default), checked
+    before any work. The ``urdf`` key of the config.toml this command writes is left out (the
+    command line names the robot).
+
+    :raises ConfigFileError: the file is missing or not TOML, or a key is invalid (the file
+        and the key named).
+    """
+    from arcbiped import ArcError
+
     if path is None:
         return {}, DEFAULT_CONTROLLERS
-    with open(path, "rb") as f:
-        data = tomllib.load(f)
-    controllers = tuple(data.pop("controllers", DEFAULT_CONTROLLERS))
+    data = read_toml(path)
+    try:
+        controllers = tuple(data.pop("controllers", DEFAULT_CONTROLLERS))
+        data.pop("urdf", None)
+        check_controllers(controllers)
+        tracking_setup(data)
+    except ArcError as err:
+        raise in_file(path, err) from None
     return data, controllers
 
 
@@ -149,16 +169,10 @@ def run_track(
     :raises InvalidParameterError: an unknown controller or a bad setup key.
     :raises UrdfError: a URDF that cannot be loaded.
     """
-    from arcbiped import InvalidParameterError
     from arcbiped.plotting.save import save_figure
     from arcbiped.plotting.tracking import all_figures
 
-    unknown = [c for c in controllers if c not in CONTROLLERS]
-    if unknown or not controllers:
-        raise InvalidParameterError(
-            f"controllers: expected a non-empty list from {list(CONTROLLERS)}, "
-            f"got {list(controllers)}"
-        )
+    check_controllers(controllers)
     robot = Robot.from_urdf(str(urdf))
     base = tracking_setup(setup)
     setups = [{**base, "controller": c} for c in controllers]
