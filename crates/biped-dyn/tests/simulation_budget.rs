@@ -61,9 +61,14 @@ fn a_paper_step_stays_far_inside_the_default_budget() {
 
 #[test]
 fn a_crawling_run_ends_as_budget_exceeded() {
-    // a 3 rad initial error crawls (26 M evaluations for one step without a budget)
+    // a 3 rad initial error crawls under DOPRI5 (26 M evaluations for one step without a
+    // budget); RADAU5, the default, is not stability-limited and ends the step early instead
     let mut setup = Setup::paper(ControllerCase::Arc);
     setup.simulation.steps = 1;
+    setup.simulation.integrator = IntegratorChoice::Dopri5 {
+        rtol: 1e-8,
+        atol: 1e-10,
+    };
     setup.simulation.initial.position_error = [3.0; 9];
     // the robot starts with its hip near the ground: the fall guard is off so it must crawl
     setup.simulation.limits.min_hip_height = -1.0;
