@@ -6,6 +6,7 @@ use biped_dyn::batch::{self, BatchError};
 use biped_dyn::{Biped, BipedParams, NDOF, NPARAMS, Side, impact_map, to_urdf};
 use nalgebra::{DMatrix, DVector};
 use numpy::{PyArray1, PyArray2, PyArray3};
+use pyo3::sync::MutexExt;
 use std::sync::{Mutex, MutexGuard, PoisonError};
 
 use pyo3::prelude::*;
@@ -49,8 +50,9 @@ pub struct PyBiped {
 
 /// The dynamics object and its output buffers, behind the lock that makes a `Biped` shareable
 /// by threads: a call locks it with the GIL held and never across a release of the GIL (the
-/// batched calls work on a copy), so calls from several threads run one after the other and
-/// give the serial results.
+/// batched calls work on a copy), and a call waiting for it detaches from the interpreter
+/// (`lock_py_attached`), so Python code run while it is held (an input's `__array__`) cannot
+/// deadlock; calls from several threads run one after the other and give the serial results.
 struct BipedState {
     inner: Biped,
     matrix: DMatrix<f64>,
@@ -62,13 +64,15 @@ struct BipedState {
 impl PyBiped {
     /// The locked state (a panic while it was held cannot leave it half-written: every call
     /// overwrites the buffers it reads).
-    fn state(&self) -> MutexGuard<'_, BipedState> {
-        self.state.lock().unwrap_or_else(PoisonError::into_inner)
+    fn state(&self, py: Python<'_>) -> MutexGuard<'_, BipedState> {
+        self.state
+            .lock_py_attached(py)
+            .unwrap_or_else(PoisonError::into_inner)
     }
 
     /// A copy of the dynamics object for a batched call (which releases the GIL).
-    fn snapshot(&self) -> Biped {
-        self.state().inner.clone()
+    fn snapshot(&self, py: Python<'_>) -> Biped {
+        self.state(py).inner.clone()
     }
 
     fn read<'py>(py: Python<'py>, name: &str, obj: &Bound<'py, PyAny>) -> PyResult<Vec<f64>> {
@@ -146,15 +150,15 @@ impl PyBiped {
     /// The true masses β = [m1, m2, mT] (kg), shape (3,).
     #[getter]
     fn beta<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        let mut guard = self.state();
+        let mut guard = self.state(py);
         let st = &mut *guard;
         conv::vector_out(py, &st.inner.beta())
     }
 
     /// The stance leg, ``"left"`` or ``"right"``.
     #[getter]
-    fn stance(&self) -> &'static str {
-        let mut guard = self.state();
+    fn stance(&self, py: Python<'_>) -> &'static str {
+        let mut guard = self.state(py);
         let st = &mut *guard;
         st.inner.side().name()
     }
@@ -171,7 +175,7 @@ impl PyBiped {
         py: Python<'py>,
         q: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyArray2<f64>>> {
-        let mut guard = self.state();
+        let mut guard = self.state(py);
         let st = &mut *guard;
         let q = Self::read(py, "q", q)?;
         st.inner.mass_matrix_into(&q, &mut st.matrix).or_raise(py)?;
@@ -185,7 +189,7 @@ impl PyBiped {
         q: &Bound<'py, PyAny>,
         qd: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyArray2<f64>>> {
-        let mut guard = self.state();
+        let mut guard = self.state(py);
         let st = &mut *guard;
         let (q, qd) = (Self::read(py, "q", q)?, Self::read(py, "qd", qd)?);
         st.inner
@@ -200,7 +204,7 @@ impl PyBiped {
         py: Python<'py>,
         q: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        let mut guard = self.state();
+        let mut guard = self.state(py);
         let st = &mut *guard;
         let q = Self::read(py, "q", q)?;
         let mut g = [0.0; NDOF];
@@ -216,7 +220,7 @@ impl PyBiped {
         qd: &Bound<'py, PyAny>,
         qdd: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        let mut guard = self.state();
+        let mut guard = self.state(py);
         let st = &mut *guard;
         let (q, qd, qdd) = (
             Self::read(py, "q", q)?,
@@ -238,7 +242,7 @@ impl PyBiped {
         qd: &Bound<'py, PyAny>,
         tau: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        let mut guard = self.state();
+        let mut guard = self.state(py);
         let st = &mut *guard;
         let (q, qd, tau) = (
             Self::read(py, "q", q)?,
@@ -261,7 +265,7 @@ impl PyBiped {
         qdr: &Bound<'py, PyAny>,
         qddr: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        let mut guard = self.state();
+        let mut guard = self.state(py);
         let st = &mut *guard;
         let (q, qd) = (Self::read(py, "q", q)?, Self::read(py, "qd", qd)?);
         let (qdr, qddr) = (Self::read(py, "qdr", qdr)?, Self::read(py, "qddr", qddr)?);
@@ -286,7 +290,7 @@ impl PyBiped {
         qdr: &Bound<'py, PyAny>,
         qddr: &Bound<'py, PyAny>,
     ) -> PyResult<(Bound<'py, PyArray2<f64>>, Bound<'py, PyArray1<f64>>)> {
-        let mut guard = self.state();
+        let mut guard = self.state(py);
         let st = &mut *guard;
         let (q, qd) = (Self::read(py, "q", q)?, Self::read(py, "qd", qd)?);
         let (qdr, qddr) = (Self::read(py, "qdr", qdr)?, Self::read(py, "qddr", qddr)?);
@@ -310,7 +314,7 @@ impl PyBiped {
         qdr: &Bound<'py, PyAny>,
         qddr: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyArray2<f64>>> {
-        let mut guard = self.state();
+        let mut guard = self.state(py);
         let st = &mut *guard;
         let (q, qd) = (Self::read(py, "q", q)?, Self::read(py, "qd", qd)?);
         let (qdr, qddr) = (Self::read(py, "qdr", qdr)?, Self::read(py, "qddr", qddr)?);
@@ -323,7 +327,7 @@ impl PyBiped {
     /// The full parameter vector π (90,), so that ``full_regressor(...) @ parameters()`` is
     /// the Slotine–Li torque.
     fn parameters<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        let mut guard = self.state();
+        let mut guard = self.state(py);
         let st = &mut *guard;
         conv::vector_out(py, &st.inner.model().params_full())
     }
@@ -335,7 +339,7 @@ impl PyBiped {
         q: &Bound<'_, PyAny>,
         qd: &Bound<'_, PyAny>,
     ) -> PyResult<f64> {
-        let mut guard = self.state();
+        let mut guard = self.state(py);
         let st = &mut *guard;
         let (q, qd) = (Self::read(py, "q", q)?, Self::read(py, "qd", qd)?);
         st.inner.kinetic_energy(&q, &qd).or_raise(py)
@@ -343,7 +347,7 @@ impl PyBiped {
 
     /// Potential energy relative to the ground (J).
     fn potential_energy(&self, py: Python<'_>, q: &Bound<'_, PyAny>) -> PyResult<f64> {
-        let mut guard = self.state();
+        let mut guard = self.state(py);
         let st = &mut *guard;
         let q = Self::read(py, "q", q)?;
         st.inner.potential_energy(&q).or_raise(py)
@@ -355,7 +359,7 @@ impl PyBiped {
         py: Python<'py>,
         q: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        let mut guard = self.state();
+        let mut guard = self.state(py);
         let st = &mut *guard;
         let q = Self::read(py, "q", q)?;
         let p = st.inner.swing_foot_position(&q).or_raise(py)?;
@@ -369,7 +373,7 @@ impl PyBiped {
         q: &Bound<'py, PyAny>,
         qd: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        let mut guard = self.state();
+        let mut guard = self.state(py);
         let st = &mut *guard;
         let (q, qd) = (Self::read(py, "q", q)?, Self::read(py, "qd", qd)?);
         let v = st.inner.swing_foot_velocity(&q, &qd).or_raise(py)?;
@@ -379,8 +383,8 @@ impl PyBiped {
     /// A URDF of this robot: root link ``stance_foot``, joint order = q order, links
     /// ``stance_shank``, ``stance_thigh``, ``trunk``, ``swing_thigh``, ``swing_shank`` and the
     /// frame ``swing_foot`` at the swing shank tip.
-    fn to_urdf(&self) -> String {
-        let mut guard = self.state();
+    fn to_urdf(&self, py: Python<'_>) -> String {
+        let mut guard = self.state(py);
         let st = &mut *guard;
         to_urdf(st.inner.params(), st.inner.side())
     }
@@ -393,7 +397,7 @@ impl PyBiped {
     ) -> PyResult<Bound<'py, PyArray3<f64>>> {
         let qs = Self::read_rows(py, "qs", qs)?;
         let rows = qs.rows();
-        let (q, biped) = (qs.as_slice(), &self.snapshot());
+        let (q, biped) = (qs.as_slice(), &self.snapshot(py));
         let mut out = vec![0.0; rows * NDOF * NDOF];
         py.detach(|| batch::mass_matrix_batch(biped, q, &mut out))
             .map_err(|e| batch_err(py, &e))?;
@@ -412,7 +416,7 @@ impl PyBiped {
             Self::read_rows(py, "qds", qds)?,
         );
         let rows = Self::same_rows(py, &[("qs", &qs), ("qds", &qds)])?;
-        let (q, qd, biped) = (qs.as_slice(), qds.as_slice(), &self.snapshot());
+        let (q, qd, biped) = (qs.as_slice(), qds.as_slice(), &self.snapshot(py));
         let mut out = vec![0.0; rows * NDOF * NDOF];
         py.detach(|| batch::coriolis_matrix_batch(biped, q, qd, &mut out))
             .map_err(|e| batch_err(py, &e))?;
@@ -427,7 +431,7 @@ impl PyBiped {
     ) -> PyResult<Bound<'py, PyArray2<f64>>> {
         let qs = Self::read_rows(py, "qs", qs)?;
         let rows = qs.rows();
-        let (q, biped) = (qs.as_slice(), &self.snapshot());
+        let (q, biped) = (qs.as_slice(), &self.snapshot(py));
         let mut out = vec![0.0; rows * NDOF];
         py.detach(|| batch::gravity_batch(biped, q, &mut out))
             .map_err(|e| batch_err(py, &e))?;
@@ -452,7 +456,7 @@ impl PyBiped {
             qs.as_slice(),
             qds.as_slice(),
             qdds.as_slice(),
-            &self.snapshot(),
+            &self.snapshot(py),
         );
         let mut out = vec![0.0; rows * NDOF];
         py.detach(|| batch::inverse_dynamics_batch(biped, q, qd, qdd, &mut out))
@@ -478,7 +482,7 @@ impl PyBiped {
             qs.as_slice(),
             qds.as_slice(),
             taus.as_slice(),
-            &self.snapshot(),
+            &self.snapshot(py),
         );
         let mut out = vec![0.0; rows * NDOF];
         py.detach(|| batch::forward_dynamics_batch(biped, q, qd, tau, &mut out))
@@ -517,7 +521,7 @@ impl PyBiped {
             qds.as_slice(),
             qdrs.as_slice(),
             qddrs.as_slice(),
-            &self.snapshot(),
+            &self.snapshot(py),
         );
         let (mut y, mut f0) = (vec![0.0; rows * NDOF * NPARAMS], vec![0.0; rows * NDOF]);
         py.detach(|| batch::regressor_batch(biped, q, qd, qdr, qddr, &mut y, &mut f0))
@@ -536,7 +540,7 @@ impl PyBiped {
     ) -> PyResult<Bound<'py, PyArray2<f64>>> {
         let qs = Self::read_rows(py, "qs", qs)?;
         let rows = qs.rows();
-        let (q, biped) = (qs.as_slice(), &self.snapshot());
+        let (q, biped) = (qs.as_slice(), &self.snapshot(py));
         let mut out = vec![0.0; rows * 3];
         py.detach(|| batch::swing_foot_position_batch(biped, q, &mut out))
             .map_err(|e| batch_err(py, &e))?;
@@ -563,7 +567,7 @@ impl PyBiped {
         Bound<'py, PyArray1<f64>>,
         Bound<'py, PyArray1<f64>>,
     )> {
-        let mut guard = self.state();
+        let mut guard = self.state(py);
         let st = &mut *guard;
         let (q, qd) = (
             Self::read_state(py, "q", q)?,
@@ -591,7 +595,7 @@ impl PyBiped {
         q: &Bound<'py, PyAny>,
         qd: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyDict>> {
-        let mut guard = self.state();
+        let mut guard = self.state(py);
         let st = &mut *guard;
         let (q, qd) = (
             Self::read_state(py, "q", q)?,
@@ -636,7 +640,7 @@ impl PyBiped {
         py: Python<'py>,
         q: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyArray2<f64>>> {
-        let mut guard = self.state();
+        let mut guard = self.state(py);
         let st = &mut *guard;
         let q = Self::read(py, "q", q)?;
         let pts = biped_dyn::skeleton::skeleton(&mut st.inner, &q).or_raise(py)?;
@@ -656,8 +660,8 @@ impl PyBiped {
         biped_dyn::skeleton::SEGMENTS.to_vec()
     }
 
-    fn __repr__(&self) -> String {
-        let mut guard = self.state();
+    fn __repr__(&self, py: Python<'_>) -> String {
+        let mut guard = self.state(py);
         let st = &mut *guard;
         let [m1, m2, mt] = st.inner.beta();
         format!(

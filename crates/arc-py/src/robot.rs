@@ -12,6 +12,8 @@ use arc_core::urdf::{
 use nalgebra::{DMatrix, DVector, Vector3};
 use numpy::{PyArray1, PyArray2, PyArray3};
 use pyo3::prelude::*;
+use pyo3::sync::MutexExt;
+use std::sync::{Mutex, MutexGuard, PoisonError};
 
 use crate::conv::{self, Batch};
 use crate::errors::{ErrorKind, OrRaise, new_err};
@@ -76,16 +78,24 @@ fn read_choice(py: Python<'_>, item: &Bound<'_, PyAny>) -> PyResult<UncertainPar
 /// (N, ``ndof``) arrays (one state per row) and release the GIL.
 ///
 /// Build with :meth:`from_urdf`.
-#[pyclass(module = "arcbiped", name = "Robot")]
+#[pyclass(module = "arcbiped", name = "Robot", frozen)]
 pub struct PyRobot {
     robot: Robot,
     selection: ParameterSelection,
+    scratch: Mutex<RobotScratch>,
+}
+
+/// The workspace and regressor scratch of the dynamics calls, behind the lock that makes a
+/// `Robot` shareable by threads (the robot and its parameter selection never change after
+/// loading). A call reads its inputs, locks the scratch for the core computation only (no
+/// Python code runs while it is held, and it is never held across a release of the GIL: the
+/// batched calls work on a copy) and builds its outputs after unlocking; a call waiting for it
+/// detaches from the interpreter (`lock_py_attached`). Calls from several threads run one
+/// after the other and give the serial results.
+#[derive(Clone)]
+struct RobotScratch {
     regressor: SelectedRegressor,
     ws: Workspace,
-    matrix: DMatrix<f64>,
-    /// Scratch Y (n × p) and f0 (n) of [`Self::regressor`], sized for the selection.
-    y: DMatrix<f64>,
-    f0: DVector<f64>,
 }
 
 impl PyRobot {
@@ -94,19 +104,40 @@ impl PyRobot {
         &self.robot
     }
 
+    /// The locked scratch (a panic while it was held cannot leave it half-written: every call
+    /// overwrites the scratch it reads).
+    fn scratch(&self, py: Python<'_>) -> MutexGuard<'_, RobotScratch> {
+        self.scratch
+            .lock_py_attached(py)
+            .unwrap_or_else(PoisonError::into_inner)
+    }
+
+    /// A copy of the scratch for a batched call (which releases the GIL).
+    fn snapshot(&self, py: Python<'_>) -> RobotScratch {
+        self.scratch(py).clone()
+    }
+
+    /// A zero Y (n × p) and f0 (n) of [`Self::regressor`], sized for the selection.
+    fn regressor_buffers(&self) -> (DMatrix<f64>, DVector<f64>) {
+        let n = self.robot.ndof();
+        (
+            DMatrix::zeros(n, self.selection.names.len()),
+            DVector::zeros(n),
+        )
+    }
+
     fn with_selection(
         py: Python<'_>,
         robot: Robot,
         choices: &[UncertainParameter],
     ) -> PyResult<Self> {
         let selection = robot.select_parameters(choices).or_raise(py)?;
-        let n = robot.ndof();
-        Ok(Self {
-            y: DMatrix::zeros(n, selection.names.len()),
-            f0: DVector::zeros(n),
+        let scratch = RobotScratch {
             regressor: SelectedRegressor::new(robot.model(), &selection),
             ws: Workspace::new(robot.model()),
-            matrix: DMatrix::zeros(n, n),
+        };
+        Ok(Self {
+            scratch: Mutex::new(scratch),
             robot,
             selection,
         })
@@ -285,43 +316,55 @@ impl PyRobot {
 
     /// M(q), shape (n, n), symmetric positive definite.
     fn mass_matrix<'py>(
-        &mut self,
+        &self,
         py: Python<'py>,
         q: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyArray2<f64>>> {
         let q = self.read(py, "q", q)?;
-        mass_matrix_into(self.robot.model(), &mut self.ws, &q, &mut self.matrix).or_raise(py)?;
-        Ok(conv::matrix_out(py, &self.matrix))
+        let n = self.robot.ndof();
+        let mut m = DMatrix::zeros(n, n);
+        let done = mass_matrix_into(self.robot.model(), &mut self.scratch(py).ws, &q, &mut m);
+        done.or_raise(py)?;
+        Ok(conv::matrix_out(py, &m))
     }
 
     /// C(q, q̇), shape (n, n), with Ṁ − 2C skew-symmetric (Christoffel-consistent).
     fn coriolis_matrix<'py>(
-        &mut self,
+        &self,
         py: Python<'py>,
         q: &Bound<'py, PyAny>,
         qd: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyArray2<f64>>> {
         let (q, qd) = (self.read(py, "q", q)?, self.read(py, "qd", qd)?);
-        coriolis_matrix_into(self.robot.model(), &mut self.ws, &q, &qd, &mut self.matrix)
-            .or_raise(py)?;
-        Ok(conv::matrix_out(py, &self.matrix))
+        let n = self.robot.ndof();
+        let mut c = DMatrix::zeros(n, n);
+        let done = coriolis_matrix_into(
+            self.robot.model(),
+            &mut self.scratch(py).ws,
+            &q,
+            &qd,
+            &mut c,
+        );
+        done.or_raise(py)?;
+        Ok(conv::matrix_out(py, &c))
     }
 
     /// G(q), shape (n,).
     fn gravity<'py>(
-        &mut self,
+        &self,
         py: Python<'py>,
         q: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let q = self.read(py, "q", q)?;
         let mut g = vec![0.0; q.len()];
-        gravity_into(self.robot.model(), &mut self.ws, &q, &mut g).or_raise(py)?;
+        let done = gravity_into(self.robot.model(), &mut self.scratch(py).ws, &q, &mut g);
+        done.or_raise(py)?;
         Ok(conv::vector_out(py, &g))
     }
 
     /// τ = M q̈ + C q̇ + G (RNEA), shape (n,).
     fn inverse_dynamics<'py>(
-        &mut self,
+        &self,
         py: Python<'py>,
         q: &Bound<'py, PyAny>,
         qd: &Bound<'py, PyAny>,
@@ -330,7 +373,15 @@ impl PyRobot {
         let (q, qd) = (self.read(py, "q", q)?, self.read(py, "qd", qd)?);
         let qdd = self.read(py, "qdd", qdd)?;
         let mut tau = vec![0.0; q.len()];
-        rnea_into(self.robot.model(), &mut self.ws, &q, &qd, &qdd, &mut tau).or_raise(py)?;
+        let done = rnea_into(
+            self.robot.model(),
+            &mut self.scratch(py).ws,
+            &q,
+            &qd,
+            &qdd,
+            &mut tau,
+        );
+        done.or_raise(py)?;
         Ok(conv::vector_out(py, &tau))
     }
 
@@ -338,7 +389,7 @@ impl PyRobot {
     ///
     /// :raises NotPositiveDefiniteError: when M(q) is singular.
     fn forward_dynamics<'py>(
-        &mut self,
+        &self,
         py: Python<'py>,
         q: &Bound<'py, PyAny>,
         qd: &Bound<'py, PyAny>,
@@ -347,8 +398,15 @@ impl PyRobot {
         let (q, qd) = (self.read(py, "q", q)?, self.read(py, "qd", qd)?);
         let tau = self.read(py, "tau", tau)?;
         let mut qdd = vec![0.0; q.len()];
-        forward_dynamics_into(self.robot.model(), &mut self.ws, &q, &qd, &tau, &mut qdd)
-            .or_raise(py)?;
+        let done = forward_dynamics_into(
+            self.robot.model(),
+            &mut self.scratch(py).ws,
+            &q,
+            &qd,
+            &tau,
+            &mut qdd,
+        );
+        done.or_raise(py)?;
         Ok(conv::vector_out(py, &qdd))
     }
 
@@ -357,16 +415,16 @@ impl PyRobot {
     ///
     /// :raises InvalidParameterError: for an unknown frame.
     fn frame_placement<'py>(
-        &mut self,
+        &self,
         py: Python<'py>,
         q: &Bound<'py, PyAny>,
         frame: &str,
     ) -> PyResult<MatrixAndVector<'py>> {
         let q = self.read(py, "q", q)?;
-        let (r, p) = self
+        let placement = self
             .robot
-            .frame_placement(&mut self.ws, &q, frame)
-            .or_raise(py)?;
+            .frame_placement(&mut self.scratch(py).ws, &q, frame);
+        let (r, p) = placement.or_raise(py)?;
         Ok((conv::matrix_out(py, &r), conv::vector_out(py, p.as_slice())))
     }
 
@@ -374,16 +432,16 @@ impl PyRobot {
     ///
     /// :raises InvalidParameterError: for an unknown frame.
     fn frame_position<'py>(
-        &mut self,
+        &self,
         py: Python<'py>,
         q: &Bound<'py, PyAny>,
         frame: &str,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let q = self.read(py, "q", q)?;
-        let (_, p) = self
+        let placement = self
             .robot
-            .frame_placement(&mut self.ws, &q, frame)
-            .or_raise(py)?;
+            .frame_placement(&mut self.scratch(py).ws, &q, frame);
+        let (_, p) = placement.or_raise(py)?;
         Ok(conv::vector_out(py, p.as_slice()))
     }
 
@@ -393,23 +451,24 @@ impl PyRobot {
     ///
     /// :raises InvalidParameterError: for an unknown frame.
     fn frame_jacobian<'py>(
-        &mut self,
+        &self,
         py: Python<'py>,
         q: &Bound<'py, PyAny>,
         frame: &str,
     ) -> PyResult<Bound<'py, PyArray2<f64>>> {
         let q = self.read(py, "q", q)?;
         let mut jac = DMatrix::zeros(6, self.robot.ndof());
-        self.robot
-            .frame_jacobian_into(&mut self.ws, &q, frame, &mut jac)
-            .or_raise(py)?;
+        let done = self
+            .robot
+            .frame_jacobian_into(&mut self.scratch(py).ws, &q, frame, &mut jac);
+        done.or_raise(py)?;
         Ok(conv::matrix_out(py, &jac))
     }
 
     /// The Slotine–Li regressor of the chosen parameters: (Y, f0) with Y shape (n, p) and f0
     /// shape (n,) such that M q̈_r + C(q, q̇) q̇_r + G = Y β + f0 (paper eq. (3)).
     fn regressor<'py>(
-        &mut self,
+        &self,
         py: Python<'py>,
         q: &Bound<'py, PyAny>,
         qd: &Bound<'py, PyAny>,
@@ -418,33 +477,38 @@ impl PyRobot {
     ) -> PyResult<MatrixAndVector<'py>> {
         let (q, qd) = (self.read(py, "q", q)?, self.read(py, "qd", qd)?);
         let (qdr, qddr) = (self.read(py, "qdr", qdr)?, self.read(py, "qddr", qddr)?);
-        self.regressor
-            .regressor_into(
+        let (mut y, mut f0) = self.regressor_buffers();
+        let done = {
+            let mut guard = self.scratch(py);
+            let st = &mut *guard;
+            st.regressor.regressor_into(
                 self.robot.model(),
-                &mut self.ws,
+                &mut st.ws,
                 &q,
                 &qd,
                 &qdr,
                 &qddr,
-                &mut self.y,
-                &mut self.f0,
+                &mut y,
+                &mut f0,
             )
-            .or_raise(py)?;
+        };
+        done.or_raise(py)?;
         Ok((
-            conv::matrix_out(py, &self.y),
-            conv::vector_out(py, self.f0.as_slice()),
+            conv::matrix_out(py, &y),
+            conv::vector_out(py, f0.as_slice()),
         ))
     }
 
     /// M(q) for each row: shape (N, n, n).
     fn mass_matrix_batch<'py>(
-        &mut self,
+        &self,
         py: Python<'py>,
         qs: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyArray3<f64>>> {
         let qs = self.read_rows(py, "qs", qs)?;
         let (rows, n) = (qs.rows(), self.robot.ndof());
-        let (model, ws, q) = (self.robot.model(), &mut self.ws, qs.as_slice());
+        let (model, mut scratch, q) = (self.robot.model(), self.snapshot(py), qs.as_slice());
+        let ws = &mut scratch.ws;
         let mut out = vec![0.0; rows * n * n];
         py.detach(|| algorithms::mass_matrix_batch(model, ws, q, &mut out))
             .or_raise(py)?;
@@ -453,7 +517,7 @@ impl PyRobot {
 
     /// C(q, q̇) for each row: shape (N, n, n).
     fn coriolis_matrix_batch<'py>(
-        &mut self,
+        &self,
         py: Python<'py>,
         qs: &Bound<'py, PyAny>,
         qds: &Bound<'py, PyAny>,
@@ -464,7 +528,8 @@ impl PyRobot {
         );
         let rows = self.same_rows(py, &[("qs", &qs), ("qds", &qds)])?;
         let n = self.robot.ndof();
-        let (model, ws) = (self.robot.model(), &mut self.ws);
+        let (model, mut scratch) = (self.robot.model(), self.snapshot(py));
+        let ws = &mut scratch.ws;
         let (q, qd) = (qs.as_slice(), qds.as_slice());
         let mut out = vec![0.0; rows * n * n];
         py.detach(|| algorithms::coriolis_matrix_batch(model, ws, q, qd, &mut out))
@@ -474,13 +539,14 @@ impl PyRobot {
 
     /// G(q) for each row: shape (N, n).
     fn gravity_batch<'py>(
-        &mut self,
+        &self,
         py: Python<'py>,
         qs: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyArray2<f64>>> {
         let qs = self.read_rows(py, "qs", qs)?;
         let (rows, n) = (qs.rows(), self.robot.ndof());
-        let (model, ws, q) = (self.robot.model(), &mut self.ws, qs.as_slice());
+        let (model, mut scratch, q) = (self.robot.model(), self.snapshot(py), qs.as_slice());
+        let ws = &mut scratch.ws;
         let mut out = vec![0.0; rows * n];
         py.detach(|| algorithms::gravity_batch(model, ws, q, &mut out))
             .or_raise(py)?;
@@ -489,7 +555,7 @@ impl PyRobot {
 
     /// τ = M q̈ + C q̇ + G for each row: shape (N, n).
     fn inverse_dynamics_batch<'py>(
-        &mut self,
+        &self,
         py: Python<'py>,
         qs: &Bound<'py, PyAny>,
         qds: &Bound<'py, PyAny>,
@@ -502,7 +568,8 @@ impl PyRobot {
         let qdds = self.read_rows(py, "qdds", qdds)?;
         let rows = self.same_rows(py, &[("qs", &qs), ("qds", &qds), ("qdds", &qdds)])?;
         let n = self.robot.ndof();
-        let (model, ws) = (self.robot.model(), &mut self.ws);
+        let (model, mut scratch) = (self.robot.model(), self.snapshot(py));
+        let ws = &mut scratch.ws;
         let (q, qd, qdd) = (qs.as_slice(), qds.as_slice(), qdds.as_slice());
         let mut out = vec![0.0; rows * n];
         py.detach(|| algorithms::inverse_dynamics_batch(model, ws, q, qd, qdd, &mut out))
@@ -512,7 +579,7 @@ impl PyRobot {
 
     /// q̈ = M⁻¹(τ − C q̇ − G) for each row: shape (N, n).
     fn forward_dynamics_batch<'py>(
-        &mut self,
+        &self,
         py: Python<'py>,
         qs: &Bound<'py, PyAny>,
         qds: &Bound<'py, PyAny>,
@@ -525,7 +592,8 @@ impl PyRobot {
         let taus = self.read_rows(py, "taus", taus)?;
         let rows = self.same_rows(py, &[("qs", &qs), ("qds", &qds), ("taus", &taus)])?;
         let n = self.robot.ndof();
-        let (model, ws) = (self.robot.model(), &mut self.ws);
+        let (model, mut scratch) = (self.robot.model(), self.snapshot(py));
+        let ws = &mut scratch.ws;
         let (q, qd, tau) = (qs.as_slice(), qds.as_slice(), taus.as_slice());
         let mut out = vec![0.0; rows * n];
         py.detach(|| algorithms::forward_dynamics_batch(model, ws, q, qd, tau, &mut out))
@@ -535,7 +603,7 @@ impl PyRobot {
 
     /// (Y, f0) for each row: shapes (N, n, p) and (N, n).
     fn regressor_batch<'py>(
-        &mut self,
+        &self,
         py: Python<'py>,
         qs: &Bound<'py, PyAny>,
         qds: &Bound<'py, PyAny>,
@@ -559,8 +627,9 @@ impl PyRobot {
                 ("qddrs", &qddrs),
             ],
         )?;
-        let (n, p) = (self.robot.ndof(), self.regressor.nparams());
-        let (model, ws, regressor) = (self.robot.model(), &mut self.ws, &mut self.regressor);
+        let (model, mut scratch) = (self.robot.model(), self.snapshot(py));
+        let (n, p) = (self.robot.ndof(), scratch.regressor.nparams());
+        let (ws, regressor) = (&mut scratch.ws, &mut scratch.regressor);
         let (q, qd, qdr, qddr) = (
             qs.as_slice(),
             qds.as_slice(),
