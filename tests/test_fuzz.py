@@ -6,6 +6,7 @@ structured outcome."""
 from __future__ import annotations
 
 import importlib.util
+import math
 import re
 import sys
 import time
@@ -140,3 +141,24 @@ def test_a_bounded_fuzz_run_finds_nothing() -> None:
     assert report.findings == []
     assert report.executions == SUITE_FUZZ_EXECUTIONS
     assert report.typed_errors > 0  # the inputs are hostile: most are refused
+
+
+def test_the_python_entry_points_take_a_setup_dict_and_refuse_other_types() -> None:
+    one_step = {"simulation": {"steps": 1}}
+    assert arcbiped.simulate(one_step).outcome.kind == "completed"
+    assert arcbiped.Gait(one_step).step_index == 1
+    with pytest.raises(arcbiped.TypeMismatchError, match="setup: expected a SimulationSetup"):
+        arcbiped.simulate([1, 2])  # type: ignore[arg-type]
+    with pytest.raises(arcbiped.InvalidParameterError, match=r"simulation\.steps"):
+        arcbiped.run_summaries([{"simulation": {"steps": 0}}])
+
+
+def test_a_non_finite_time_or_a_non_numeric_scan_axis_is_a_typed_error() -> None:
+    gait = arcbiped.Gait()
+    for t in (math.nan, math.inf):
+        with pytest.raises(arcbiped.NonFiniteError, match="t: expected a finite time"):
+            gait.phase(t)
+        with pytest.raises(arcbiped.NonFiniteError):
+            gait.sample(t)
+    with pytest.raises(arcbiped.InvalidParameterError, match="omegas: expected a list of numbers"):
+        arcbiped.scan_gains(omegas=["a"])  # type: ignore[list-item]

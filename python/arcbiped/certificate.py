@@ -29,6 +29,7 @@ import numpy as np
 
 from arcbiped import _native
 from arcbiped._certificate_records import LyapunovTrace
+from arcbiped._native import InvalidParameterError
 from arcbiped.certificate_types import (
     Certificate,
     ContinuousCheck,
@@ -39,7 +40,7 @@ from arcbiped.certificate_types import (
     Step45,
     TheoremBounds,
 )
-from arcbiped.config import SimulationSetup, paper_setup
+from arcbiped.config import SimulationSetup
 
 __all__ = [
     "Certificate",
@@ -108,8 +109,20 @@ class CertificateOptions:
 
 
 def _resolve(setup: SimulationSetup | None, steps: int | None) -> SimulationSetup:
-    s = paper_setup("arc") if setup is None else setup
+    from arcbiped.simulation import as_setup
+
+    s = as_setup(setup)
     return s if steps is None else s.with_steps(steps)
+
+
+def _grid(name: str, values: Sequence[float]) -> list[float]:
+    """A scan axis as floats; :raises InvalidParameterError: an entry that is not a number."""
+    try:
+        return [float(v) for v in values]
+    except (TypeError, ValueError):
+        raise InvalidParameterError(
+            f"{name}: expected a list of numbers, got {list(values)!r}"
+        ) from None
 
 
 def certify(
@@ -197,7 +210,7 @@ def scan_gains(
     """
     s = _resolve(setup, steps)
     opts = (CertificateOptions.coarse() if options is None else options).to_dict()
-    d = _native.scan_gains(s.to_dict(), [float(w) for w in omegas], [float(k) for k in k_xis], opts)
+    d = _native.scan_gains(s.to_dict(), _grid("omegas", omegas), _grid("k_xis", k_xis), opts)
     points = tuple(GainPoint.from_dict(p) for p in d["points"])
     return GainScan(
         outcome=str(d["outcome"]), steps=int(d["steps"]), points=points, markdown=d["markdown"]

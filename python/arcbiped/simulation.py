@@ -39,7 +39,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from arcbiped import _native
-from arcbiped._native import InvalidParameterError
+from arcbiped._native import InvalidParameterError, NonFiniteError, TypeMismatchError
 from arcbiped.config import ControllerCase, SimulationSetup, paper_setup
 
 __all__ = [
@@ -362,8 +362,38 @@ class SimulationResult:
         }
 
 
-def _resolve(setup: SimulationSetup | None, steps: int | None) -> SimulationSetup:
-    s = paper_setup("arc") if setup is None else setup
+#: What the entry points take as a setup: the typed setup, a setup dict (read as a TOML file
+#: is, through the one native reader) or None (the paper's ARC setup).
+SetupLike = SimulationSetup | Mapping[str, Any] | None
+
+
+def as_setup(setup: SetupLike) -> SimulationSetup:
+    """The typed setup of ``setup`` (see :data:`SetupLike`).
+
+    :raises TypeMismatchError: neither a setup, a dict nor None.
+    :raises InvalidParameterError: an invalid dict (the key path named).
+    """
+    if setup is None:
+        return paper_setup("arc")
+    if isinstance(setup, SimulationSetup):
+        return setup
+    if isinstance(setup, Mapping):
+        return SimulationSetup.from_dict(setup)
+    raise TypeMismatchError(
+        f"setup: expected a SimulationSetup, a dict or None, got {type(setup).__name__}"
+    )
+
+
+def _finite_time(t: float) -> float:
+    """``t`` as a float; :raises NonFiniteError: a NaN or infinite time."""
+    value = float(t)
+    if not np.isfinite(value):
+        raise NonFiniteError(f"t: expected a finite time (s), got {value}")
+    return value
+
+
+def _resolve(setup: SetupLike, steps: int | None) -> SimulationSetup:
+    s = as_setup(setup)
     return s if steps is None else s.with_steps(steps)
 
 
@@ -371,7 +401,7 @@ Plant = Literal["biped-dyn", "rapier"]
 
 
 def simulate(
-    setup: SimulationSetup | None = None,
+    setup: SetupLike = None,
     *,
     steps: int | None = None,
     case: ControllerCase | None = None,
@@ -380,7 +410,8 @@ def simulate(
 ) -> SimulationResult:
     """Runs one hybrid walking simulation.
 
-    :param setup: the experiment (None: :func:`~arcbiped.config.paper_setup` ``("arc")``).
+    :param setup: the experiment: a :class:`SimulationSetup`, a setup dict, or None
+        (:func:`~arcbiped.config.paper_setup` ``("arc")``).
     :param steps: overrides ``setup.simulation.steps``.
     :param case: overrides the controller case (keeping the setup's gains).
     :param plant: ``"biped-dyn"`` (arcbiped's hybrid model: exact impact map, the setup's
@@ -405,14 +436,14 @@ def simulate(
     return SimulationResult.from_native(d, s, time.perf_counter() - start)
 
 
-def simulate_many(setups: Sequence[SimulationSetup]) -> list[SimulationResult]:
+def simulate_many(setups: Sequence[SimulationSetup | Mapping[str, Any]]) -> list[SimulationResult]:
     """Runs several simulations in parallel (one native call, rayon threads, GIL released).
 
     Every setup is checked before anything runs (an invalid one raises naming its index,
     ``setups[i]: …``); each run's physical failure is its own outcome. ``wall_time`` of each
     result is the wall time of the whole batch.
     """
-    resolved = list(setups)
+    resolved = [as_setup(s) for s in setups]
     start = time.perf_counter()
     results = _native.simulate_batch([s.to_dict() for s in resolved])
     wall = time.perf_counter() - start
@@ -421,7 +452,7 @@ def simulate_many(setups: Sequence[SimulationSetup]) -> list[SimulationResult]:
     ]
 
 
-def run_summaries(setups: Sequence[SimulationSetup]) -> list[dict[str, Any]]:
+def run_summaries(setups: Sequence[SimulationSetup | Mapping[str, Any]]) -> list[dict[str, Any]]:
     """Runs many simulations in parallel and returns only their metrics (one dict per run, in
     order): the sweep's workhorse, where whole trajectories would not fit in memory.
 
@@ -429,7 +460,7 @@ def run_summaries(setups: Sequence[SimulationSetup]) -> list[dict[str, Any]]:
     is the run's ``outcome`` with ``failure_t`` and ``message``. The keys are those of
     :attr:`SimulationResult.metrics` plus ``failure_t``, ``message`` and ``rhs_evals``.
     """
-    return _native.run_summaries([s.to_dict() for s in setups])
+    return _native.run_summaries([as_setup(s).to_dict() for s in setups])
 
 
 class Gait:
@@ -439,20 +470,21 @@ class Gait:
     estimate β̂(0) (the true masses for ``computed_torque``); :meth:`on_impact` replans the
     next step with the real impact map and a given mass estimate.
 
-    :param setup: None: :func:`~arcbiped.config.paper_setup` ``("arc")``.
+    :param setup: a :class:`SimulationSetup`, a setup dict, or None
+        (:func:`~arcbiped.config.paper_setup` ``("arc")``).
     """
 
-    def __init__(self, setup: SimulationSetup | None = None) -> None:
-        self.setup = paper_setup("arc") if setup is None else setup
+    def __init__(self, setup: SetupLike = None) -> None:
+        self.setup = as_setup(setup)
         self._native = _native.Gait(self.setup.to_dict())
 
     def sample(self, t: float) -> tuple[FloatArray, FloatArray, FloatArray]:
         """(q_d, q̇_d, q̈_d) at time ``t`` (s), each (9,), active step's coordinates."""
-        return self._native.sample(t)
+        return self._native.sample(_finite_time(t))
 
     def phase(self, t: float) -> float:
         """The phase s = (t − τ_k)/T_s of the active step."""
-        return self._native.phase(t)
+        return self._native.phase(_finite_time(t))
 
     @property
     def step_index(self) -> int:
