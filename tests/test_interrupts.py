@@ -84,6 +84,19 @@ def test_sigint_stops_a_very_long_walk(sigint_later: Callable[[], float]) -> Non
     assert lag < INTERRUPT_LAG_LIMIT_S
 
 
+def test_sigint_stops_a_walk_on_the_rapier_plant(sigint_later: Callable[[], float]) -> None:
+    walk = {"simulation": {"steps": 1_000, "record_period": 0.01}}
+    lag = lag_after_interrupt(lambda: _native.simulate_rapier(walk, 1e-5), sigint_later)
+    assert lag < INTERRUPT_LAG_LIMIT_S
+
+
+def test_the_rapier_plant_keeps_the_step_budget() -> None:
+    setup = {"simulation": {"steps": 1, "budget": {"steps_per_step": 100}}}
+    outcome = _native.simulate_rapier(setup, 1e-5)["outcome"]
+    assert outcome["kind"] == "budget_exceeded"
+    assert "steps_per_step = 100" in outcome["message"]
+
+
 def test_sigint_stops_a_batch_of_100_runs(sigint_later: Callable[[], float]) -> None:
     setups = [{"simulation": {"steps": 20}} for _ in range(100)]
     lag = lag_after_interrupt(lambda: _native.run_summaries(setups), sigint_later)

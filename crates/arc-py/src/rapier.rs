@@ -9,6 +9,7 @@ use pyo3::types::{PyDict, PyList};
 use rapier_plant::{ContactOptions, WalkError, WalkOptions, WalkResult, walk_on_rapier};
 
 use crate::errors::{ErrorKind, catch_panic, new_err, setup_err};
+use crate::interrupt::detach_interruptible;
 use crate::simulation::with_metrics;
 use crate::tree::read_setup_py;
 
@@ -83,14 +84,17 @@ pub fn simulate_rapier<'py>(setup: &Bound<'py, PyAny>, dt: f64) -> PyResult<Boun
         ));
     }
     let s = read_setup_py(setup)?;
-    let options = WalkOptions {
-        contact: ContactOptions {
-            dt,
-            ..ContactOptions::default()
-        },
-        ..WalkOptions::default()
-    };
-    let run = py.detach(|| catch_panic(|| walk_on_rapier(&s, &options)));
+    let run = detach_interruptible(py, |cancel| {
+        let options = WalkOptions {
+            contact: ContactOptions {
+                dt,
+                ..ContactOptions::default()
+            },
+            cancel: Some(cancel),
+            ..WalkOptions::default()
+        };
+        catch_panic(|| walk_on_rapier(&s, &options))
+    })?;
     let walk = match run {
         Ok(Ok(w)) => w,
         Ok(Err(e)) => return Err(walk_err(py, &e)),

@@ -48,6 +48,7 @@
 
 use arc_core::control::uncertainty::{SensorNoise, UnmodeledTerm};
 use arc_core::control::{Controller, ReferenceSample, SampleSpec};
+use biped_dyn::cancel::CancelToken;
 use biped_dyn::gait::Gait;
 use biped_dyn::simulation::hybrid_loop::{Stop, failure};
 use biped_dyn::simulation::{
@@ -80,6 +81,9 @@ pub struct WalkOptions {
     pub landing_speed: f64,
     /// At most this long in contact (s) before the tip is held anyway. Default 1e-3.
     pub landing_time_max: f64,
+    /// Stops the run (outcome `cancelled`) once cancelled ([`biped_dyn::cancel`]): checked at
+    /// every rapier step. Default None.
+    pub cancel: Option<CancelToken>,
 }
 
 impl Default for WalkOptions {
@@ -90,6 +94,7 @@ impl Default for WalkOptions {
             impulse_window: 10,
             landing_speed: 1e-2,
             landing_time_max: 1e-3,
+            cancel: None,
         }
     }
 }
@@ -351,9 +356,25 @@ impl ContactWalk<'_> {
         let mut u = [0.0; NDOF];
         let mut xdot = vec![0.0; xc.len()];
         let mut since_sample = 0_usize;
+        let mut rapier_steps = 0_u64;
         loop {
             if until_window_done && self.window.is_none() {
                 return Ok(None);
+            }
+            if self.options.cancel.is_some_and(|c| c.is_cancelled()) {
+                let (q, qd) = self.plant.state().unwrap_or(([0.0; NDOF], [0.0; NDOF]));
+                let message = "cancelled".to_owned();
+                return Err(failure(FailureKind::Cancelled, t, k, &q, &qd, message));
+            }
+            rapier_steps += 1;
+            if rapier_steps > config.budget.steps_per_step {
+                let (q, qd) = self.plant.state().unwrap_or(([0.0; NDOF], [0.0; NDOF]));
+                let message = format!(
+                    "budget exceeded: more than simulation.budget.steps_per_step = {} rapier \
+                     steps in this phase",
+                    config.budget.steps_per_step
+                );
+                return Err(failure(FailureKind::BudgetExceeded, t, k, &q, &qd, message));
             }
             let side = self.plant.stance();
             let (q, qd) = self.plant.state().map_err(|e| {
