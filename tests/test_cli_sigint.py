@@ -22,6 +22,8 @@ from pathlib import Path
 
 import pytest
 
+from urdf_robots import urdf_path
+
 ROOT = Path(__file__).resolve().parents[1]
 TINY = ROOT / "examples" / "sweeps" / "tiny.toml"
 #: Hang guard (s) for starting and for exiting; far above the expected ~1 s.
@@ -104,6 +106,20 @@ def test_ctrl_c_stops_an_experiment(
     if out.exists():
         _no_temporaries(out)
         assert str(out) in line
+
+
+def test_ctrl_c_stops_track(tmp_path: Path) -> None:
+    cfg = tmp_path / "long.toml"
+    cfg.write_text("duration = 100000.0\nrecord_period = 1.0\n")
+    ur5 = str(urdf_path("ur_description/urdf/ur5_robot.urdf"))
+    out = tmp_path / "out"
+    argv = ["track", "--urdf", ur5, "--out", str(out), "--config", str(cfg)]
+    rc, stderr, elapsed = _interrupt(argv, lambda text: "arcbiped track:" in text, tmp_path)
+    print(f"time from SIGINT to exit: {elapsed:.2f} s")
+    assert rc == 130, stderr
+    _assert_one_interrupt_line(stderr, "track")
+    assert "Traceback" not in stderr
+    assert not out.exists()
 
 
 def test_ctrl_c_stops_results(tmp_path: Path) -> None:

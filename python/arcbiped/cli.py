@@ -416,6 +416,7 @@ def _cmd_track(args: argparse.Namespace) -> int:
     setup, controllers = read_config(args.config)
     if args.controllers is not None:
         controllers = tuple(args.controllers.split(","))
+    print(f"arcbiped track: {', '.join(controllers)} on {args.urdf} -> {args.out}", flush=True)
     report = run_track(args.urdf, args.out, setup, controllers)
     print((report.files[0].parent / "metrics.md").read_text(encoding="utf-8"))
     return 0 if report.ok else EXIT_FAILED

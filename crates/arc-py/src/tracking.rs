@@ -5,11 +5,12 @@
 //! before anything runs.
 
 use biped_dyn::simulation::KeyProblem;
-use biped_dyn::tracking::{TrackingError, TrackingProblem, TrackingSetup, track as run_track};
+use biped_dyn::tracking::{TrackingError, TrackingProblem, TrackingSetup, track_cancellable};
 use pyo3::prelude::*;
 use rayon::prelude::*;
 
 use crate::errors::{ErrorKind, catch_panic, dynamics_kind, new_err, urdf_err};
+use crate::interrupt::detach_interruptible;
 use crate::robot::PyRobot;
 use crate::serialize::to_python;
 use crate::tree::{to_py, to_value};
@@ -54,10 +55,11 @@ pub fn track<'py>(
     let setup = read(py, setup, "")?;
     let problem =
         TrackingProblem::new(robot.core(), &setup).map_err(|e| tracking_err(py, &e, ""))?;
-    let result = py
-        .detach(|| catch_panic(|| run_track(&problem)))
-        .map_err(|p| p.to_err(py, "", "track"))?
-        .map_err(|e| tracking_err(py, &e, ""))?;
+    let result = detach_interruptible(py, |cancel| {
+        catch_panic(|| track_cancellable(&problem, cancel))
+    })?
+    .map_err(|p| p.to_err(py, "", "track"))?
+    .map_err(|e| tracking_err(py, &e, ""))?;
     to_python(py, &result)
 }
 
@@ -78,12 +80,12 @@ pub fn track_batch<'py>(
                 .map_err(|e| tracking_err(py, &e, &prefix))?,
         );
     }
-    let results = py.detach(|| {
+    let results = detach_interruptible(py, |cancel| {
         problems
             .par_iter()
-            .map(|p| catch_panic(|| run_track(p)))
+            .map(|p| catch_panic(|| track_cancellable(p, cancel)))
             .collect::<Vec<_>>()
-    });
+    })?;
     results
         .into_iter()
         .enumerate()

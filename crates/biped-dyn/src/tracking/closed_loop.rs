@@ -7,6 +7,7 @@
 //! with the plant's true β (its own model, never the controller's). [`HeldTorquePlant`] is the
 //! plant alone under a torque held constant (sampled control, zero-order hold).
 
+use crate::cancel::CancelToken;
 use arc_core::algorithms::forward_dynamics_into;
 use arc_core::control::{ControlError, Controller, ReferenceSample};
 use arc_core::{DynamicsError, Model, Workspace};
@@ -24,6 +25,9 @@ pub enum TrackingLoopError {
     /// The plant dynamics failed (non-finite state, singular M).
     #[error("plant: {0}")]
     Dynamics(#[from] DynamicsError),
+    /// The run was cancelled ([`crate::cancel`]).
+    #[error("cancelled")]
+    Cancelled,
 }
 
 /// The reference at one time, owned (n each).
@@ -72,6 +76,7 @@ pub struct TrackingLoop<'a> {
     reference: &'a JointReference,
     buffer: ReferenceBuffer,
     u: Vec<f64>,
+    cancel: Option<CancelToken>,
 }
 
 impl<'a> TrackingLoop<'a> {
@@ -89,7 +94,15 @@ impl<'a> TrackingLoop<'a> {
             reference,
             buffer: ReferenceBuffer::new(n),
             u: vec![0.0; n],
+            cancel: None,
         }
+    }
+
+    /// Stops the loop once `cancel` is cancelled (the right-hand side checks it).
+    #[must_use]
+    pub fn with_cancel(mut self, cancel: CancelToken) -> Self {
+        self.cancel = Some(cancel);
+        self
     }
 }
 
@@ -106,6 +119,9 @@ impl OdeSystem for TrackingLoop<'_> {
         let (qd, state) = rest.split_at(n);
         let (dq, drest) = dx.split_at_mut(n);
         let (dqd, dstate) = drest.split_at_mut(n);
+        if self.cancel.is_some_and(|c| c.is_cancelled()) {
+            return Err(TrackingLoopError::Cancelled);
+        }
         self.buffer.load(self.reference, t);
         self.controller
             .torque(t, q, qd, &self.buffer.view(), state, &mut self.u, dstate)?;

@@ -29,7 +29,7 @@ pub use error::TrackingError;
 pub use metrics::TrackingMetrics;
 pub use problem::TrackingProblem;
 pub use reference::JointReference;
-pub use run::{TrackingResult, TrackingStats, track};
+pub use run::{TrackingResult, TrackingStats, track, track_cancellable};
 pub use setup::{
     TrackingCase, TrackingGains, TrackingReference, TrackingSetup, UncertainEntry, UncertainKind,
 };

@@ -9,6 +9,8 @@
 use arc_core::control::{Controller, SampleSpec};
 use serde::Serialize;
 
+use crate::cancel::CancelToken;
+
 use super::closed_loop::{HeldTorquePlant, ReferenceBuffer, TrackingLoop};
 use super::error::TrackingError;
 use super::metrics::TrackingMetrics;
@@ -170,6 +172,18 @@ impl Rows {
 /// integrator rejects its options. A failure during the run (e.g. a non-finite state) is the
 /// result's `completed = false` with a message, not an error.
 pub fn track(problem: &TrackingProblem) -> Result<TrackingResult, TrackingError> {
+    track_cancellable(problem, CancelToken::now())
+}
+
+/// [`track`], stopped when `cancel` is cancelled (the result then has `completed = false` and
+/// the message "cancelled").
+///
+/// # Errors
+/// As [`track`].
+pub fn track_cancellable(
+    problem: &TrackingProblem,
+    cancel: CancelToken,
+) -> Result<TrackingResult, TrackingError> {
     let setup = &problem.setup;
     let (n, p) = (problem.ndof(), problem.nparams());
     let mut controller = problem.controller()?;
@@ -195,11 +209,13 @@ pub fn track(problem: &TrackingProblem) -> Result<TrackingResult, TrackingError>
     let mut rows = Rows::new(n, p);
     let (stats, failure, timing) = match setup.timing.sample_spec() {
         None => {
-            let (stats, failure) = continuous(problem, controller.as_mut(), &x0, &mut rows)?;
+            let (stats, failure) =
+                continuous(problem, controller.as_mut(), &x0, cancel, &mut rows)?;
             (stats, failure, "continuous".to_owned())
         }
         Some(spec) => {
-            let (stats, failure) = sampled(problem, controller.as_mut(), x0, spec, &mut rows)?;
+            let (stats, failure) =
+                sampled(problem, controller.as_mut(), x0, spec, cancel, &mut rows)?;
             let name = spec.discretization.name();
             (
                 stats,
@@ -242,6 +258,7 @@ fn continuous(
     problem: &TrackingProblem,
     controller: &mut dyn Controller,
     x0: &[f64],
+    cancel: CancelToken,
     rows: &mut Rows,
 ) -> Result<(Stats, Option<String>), TrackingError> {
     let setup = &problem.setup;
@@ -252,7 +269,8 @@ fn continuous(
     };
     let mut recorder = Recorder::default();
     let run = {
-        let mut system = TrackingLoop::new(&problem.plant, controller, &problem.reference);
+        let mut system =
+            TrackingLoop::new(&problem.plant, controller, &problem.reference).with_cancel(cancel);
         integrate_until_observed(
             &mut system,
             0.0,
@@ -295,6 +313,7 @@ fn sampled(
     controller: &mut dyn Controller,
     mut x: Vec<f64>,
     spec: SampleSpec,
+    cancel: CancelToken,
     rows: &mut Rows,
 ) -> Result<(Stats, Option<String>), TrackingError> {
     let setup = &problem.setup;
@@ -312,6 +331,9 @@ fn sampled(
     let mut stats = Stats::default();
     for k in 0..=periods {
         let t = (period * k as f64).min(setup.duration);
+        if cancel.is_cancelled() {
+            return Ok((stats, Some(format!("at t = {t}: cancelled"))));
+        }
         reference.load(&problem.reference, t);
         let (plant_state, state) = x.split_at(2 * n);
         if let Err(e) = controller.sample(
