@@ -48,7 +48,8 @@ impl Default for PhaseRange {
 }
 
 impl PhaseRange {
-    /// Checks min ≤ 0, max ≥ 1, both finite.
+    /// Checks min in [−1, 0] and max in [1, 4] (a wider range only extrapolates the polynomial
+    /// further, and sizes the recording: docs/conventions.md "Setting ranges").
     ///
     /// # Errors
     /// [`GaitError::InvalidSpec`].
@@ -60,10 +61,10 @@ impl PhaseRange {
                 value: self.min,
             });
         }
-        if !(self.max >= 1.0 && self.max <= 2.0) {
+        if !(self.max >= 1.0 && self.max <= 4.0) {
             return Err(GaitError::InvalidSpec {
                 what: "phase_range.max",
-                requirement: "in [1, 2]",
+                requirement: "in [1, 4]",
                 value: self.max,
             });
         }
