@@ -8,6 +8,7 @@ the runs (three steps as in the paper, and long walks), whose files stay under `
 from __future__ import annotations
 
 import dataclasses
+import json
 import math
 import os
 from collections.abc import Mapping
@@ -18,7 +19,13 @@ import numpy as np
 
 from arcbiped import __version__
 from arcbiped.config import Sampled
-from arcbiped.experiments.common import IMPACT_WINDOW, metrics_markdown, metrics_record, write_text
+from arcbiped.experiments.common import (
+    IMPACT_WINDOW,
+    metrics_markdown,
+    metrics_record,
+    write_json,
+    write_text,
+)
 from arcbiped.experiments.compare import CompareConfig, run_compare
 from arcbiped.experiments.fig3 import Fig3Config, run_fig3
 from arcbiped.experiments.fig4 import Fig4Config, run_fig4
@@ -205,6 +212,24 @@ def write_results(
     path = Path(out)
     path.parent.mkdir(parents=True, exist_ok=True)
     write_text(path, text)
+    # the files every command writes, for the results command itself: the claims' verdicts
+    write_json(
+        work_dir / "metrics.json",
+        {
+            "experiment": "results",
+            "document": str(path),
+            "claims": {"3 steps": short, f"{long_steps} steps": long},
+        },
+    )
+    write_text(
+        work_dir / "metrics.md",
+        f"# The paper's claims ({path})\n\n## 3 steps\n\n{_claims_table(short)}\n"
+        f"## {long_steps} steps\n\n{_claims_table(long)}",
+    )
+    write_text(
+        work_dir / "config.toml",
+        f"[results]\nout = {json.dumps(str(path))}\nlong_steps = {long_steps}\n",
+    )
     return path
 
 
