@@ -17,6 +17,7 @@ from pathlib import Path
 from typing import Any
 
 from arcbiped import _codegen_records, _native
+from arcbiped._json_schema import SCALAR_TYPES, ref_name
 
 #: Python names of the schema's definitions where they differ (the names the package has used).
 CLASS_NAMES = {
@@ -77,11 +78,8 @@ class Generator:
         self.filled: dict[tuple[str, ...], str] = {}
 
     def resolve(self, s: dict[str, Any]) -> tuple[str | None, dict[str, Any]]:
-        ref = s.get("$ref")
-        if ref is None:
-            return None, s
-        name = ref.rsplit("/", 1)[-1]
-        return name, self.defs[name]
+        name = ref_name(s)
+        return (None, s) if name is None else (name, self.defs[name])
 
     @staticmethod
     def literal(values: list[str]) -> str:
@@ -140,14 +138,8 @@ class Generator:
         return f"{base} | None" if nullable else base
 
     def plain(self, kind: str | None, s: dict[str, Any]) -> str:
-        if kind == "number":
-            return "float"
-        if kind == "integer":
-            return "int"
-        if kind == "boolean":
-            return "bool"
-        if kind == "string":
-            return "str"
+        if kind in SCALAR_TYPES:
+            return SCALAR_TYPES[kind]
         if kind == "array":
             if "prefixItems" in s:
                 items = [self.plain(i.get("type"), i) for i in s["prefixItems"]]

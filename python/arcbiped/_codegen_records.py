@@ -19,6 +19,7 @@ from pathlib import Path
 from typing import Any
 
 from arcbiped import _certificate_records, _native
+from arcbiped._json_schema import SCALAR_TYPES, ref_name
 
 TARGET = Path(__file__).with_name("certificate_types.py")
 
@@ -58,14 +59,9 @@ class RecordGenerator:
     def __init__(self, definitions: dict[str, Any]) -> None:
         self.definitions = definitions
 
-    @staticmethod
-    def ref_name(s: dict[str, Any]) -> str | None:
-        ref = s.get("$ref")
-        return None if ref is None else str(ref).rsplit("/", 1)[-1]
-
     def annotation(self, s: dict[str, Any]) -> str:
         """The Python type of a property schema."""
-        name = self.ref_name(s)
+        name = ref_name(s)
         if name is not None:
             return name
         kind = s.get("type")
@@ -74,14 +70,8 @@ class RecordGenerator:
             return self.annotation({**s, "type": inner}) + (" | None" if "null" in kind else "")
         if "const" in s:
             return f"Literal[{json.dumps(s['const'])}]"
-        if kind == "number":
-            return "float"
-        if kind == "integer":
-            return "int"
-        if kind == "boolean":
-            return "bool"
-        if kind == "string":
-            return "str"
+        if kind in SCALAR_TYPES:
+            return SCALAR_TYPES[kind]
         if kind == "array":
             if "prefixItems" in s:
                 return "tuple[" + ", ".join(self.annotation(i) for i in s["prefixItems"]) + "]"
