@@ -81,6 +81,28 @@ def test_a_single_run_equals_the_same_run_in_a_batch(
     np.testing.assert_array_equal(alone.q[0], batch.q[0])
 
 
+def test_ur5_at_1_khz_tracks_with_the_implicit_sample_and_diverges_with_the_explicit_hold(
+    ur5: arcbiped.Robot,
+) -> None:
+    """A robot's 1 kHz (docs/urdf.md): the explicit hold's forward-Euler state update is unstable
+    at T = 1 ms on UR5's light wrist, and the run says so; the implicit sample tracks."""
+
+    def at_1_khz(discretization: str) -> arcbiped.tracking.TrackingResult:
+        timing = {"mode": "sampled", "control_period": 1e-3, "discretization": discretization}
+        return track(ur5, {**PAYLOAD_SETUP, "timing": timing})
+
+    explicit = at_1_khz("zoh_explicit")
+    assert not explicit.completed
+    assert explicit.message
+    implicit = at_1_khz("implicit")
+    assert implicit.completed, implicit.message
+    late = implicit.t >= 1.5
+    assert np.max(np.abs(implicit.error[late])) < 5e-3
+    lo, hi = implicit.beta_min - implicit.eps_beta, implicit.beta_max + implicit.eps_beta
+    assert np.all((implicit.beta_hat >= lo) & (implicit.beta_hat <= hi))
+    assert abs(implicit.beta_hat[-1, 0] - 2.0) < 0.05
+
+
 def test_bad_setups_raise_naming_the_key(ur5: arcbiped.Robot) -> None:
     with pytest.raises(arcbiped.InvalidParameterError, match=r"uncertain\[0\]\.true_value"):
         track(ur5, {"uncertain": [{"kind": "payload", "true_value": 9.0}]})
