@@ -4,10 +4,12 @@ within 1e-6 (impact times in s, the per-step ‖e‖∞ before each touchdown in
 peak |u| in N·m, β̂ at every impact and at the end in kg), at a fraction of the evaluations;
 and the convergence check of the experiments refines RADAU5 as RADAU5.
 
-The per-step peak |u| of each joint is taken at the integrator's step ends and the 1 ms rows
-(docs/metrics.md), so it depends on the step grid, not only on the trajectory: RADAU5's ≈ 1 ms
-steps sample an interior maximum more coarsely than DOPRI5's ≈ 2.6e-5 s steps. It is checked
-against its own bound (measured 4.5e-4 N·m, 3e-6 of the peak)."""
+The per-step peak |u| of each joint is located inside the integrator's steps on the dense output
+(crates/biped-dyn/src/simulation/step_peaks.rs), so it no longer depends on the step grid: DOPRI5
+at rtol 1e-10 meets a rtol 1e-11 reference to 3.3e-8 N·m. RADAU5's collocation polynomial is
+less accurate inside a step than at its ends, and its per-step peaks are within 5.5e-5 N·m
+(3e-6 of the peak); read at the step ends only they were 4.5e-4 N·m off, above the bound
+checked here."""
 
 from __future__ import annotations
 
@@ -22,8 +24,8 @@ from arcbiped.experiments.common import convergence_report, refined
 
 #: The accuracy users need (issue 12): every metric within this of a tight reference.
 METRIC_TOLERANCE = 1e-6
-#: The per-step peak |u| (N·m) is sampled on the step grid (module doc): within this.
-STEP_PEAK_TOLERANCE = 1e-3
+#: The per-step peak |u| (N·m) is read on RADAU5's dense output (module doc): within this.
+STEP_PEAK_TOLERANCE = 1e-4
 
 
 def _with(setup: SimulationSetup, integrator: Dopri5 | Radau5) -> SimulationSetup:

@@ -39,6 +39,7 @@ pub mod jacobian;
 pub mod ode;
 pub mod radau5;
 pub mod rk4;
+pub mod step_polynomial;
 
 pub use dopri5::{Atol, Dopri5, Dopri5Options};
 pub use event::{Arming, Direction, Event, EventOptions, brent};
@@ -46,6 +47,7 @@ pub use jacobian::{FdJacobian, fd_jacobian};
 pub use ode::{FnOde, OdeSystem};
 pub use radau5::{Radau5, Radau5Options};
 pub use rk4::{Hermite, Rk4};
+pub use step_polynomial::StepPolynomial;
 
 use event::{CheckError, EventState, check_step};
 
@@ -339,6 +341,10 @@ pub trait Observer {
     fn event(&mut self, _index: usize, _t: f64, _x: &[f64]) {}
     /// The initial point and every accepted step end.
     fn step(&mut self, _t: f64, _x: &[f64]) {}
+    /// Every accepted step [t₀, t₁] with its interpolant (valid on the step only during this
+    /// call; [`StepPolynomial::capture`] keeps it), before `step(t₁, …)`; a step cut short by
+    /// a terminal event is reported up to the event.
+    fn dense_step(&mut self, _t0: f64, _t1: f64, _dense: &dyn Fn(f64, &mut [f64])) {}
 }
 
 impl Observer for () {}
@@ -865,11 +871,14 @@ fn drive<St: Stepper, S: OdeSystem, O: Observer + ?Sized>(
             if events[index].terminal {
                 let outcome = if options.refine_event_state {
                     match st.truncate(sys, tr) {
-                        Ok(()) => Outcome::Event {
-                            index,
-                            t: tr,
-                            x: st.x().to_vec(),
-                        },
+                        Ok(()) => {
+                            observer.dense_step(st.t_prev(), tr, &|t, out| st.interp(t, out));
+                            Outcome::Event {
+                                index,
+                                t: tr,
+                                x: st.x().to_vec(),
+                            }
+                        }
                         Err(f) => Outcome::Failed {
                             t: st.t_prev(),
                             x: st.x_prev().to_vec(),
@@ -877,6 +886,7 @@ fn drive<St: Stepper, S: OdeSystem, O: Observer + ?Sized>(
                         },
                     }
                 } else {
+                    observer.dense_step(ta, tr, &|t, out| st.interp(t, out));
                     st.interp(tr, &mut scratch);
                     Outcome::Event {
                         index,
@@ -890,6 +900,7 @@ fn drive<St: Stepper, S: OdeSystem, O: Observer + ?Sized>(
             observer.event(index, tr, &scratch);
         }
         samples.emit_upto(tb, st, &mut scratch, observer);
+        observer.dense_step(ta, tb, &|t, out| st.interp(t, out));
         observer.step(tb, st.x());
     }
     let o = Outcome::Reached {

@@ -41,6 +41,7 @@ pub mod setup;
 pub mod setup_bounds;
 pub mod setup_tree;
 pub mod start_check;
+pub mod step_peaks;
 
 pub use budget::RunBudget;
 pub use closed_loop::{ClosedLoop, ClosedLoopError, Plant, measure};

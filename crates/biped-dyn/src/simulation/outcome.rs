@@ -141,8 +141,9 @@ pub struct StepRecord {
 }
 
 /// The extremes of one step over every instant the plant computed (each accepted integrator
-/// step's end, each rapier step, the impact instants and the recorded rows), not only the
-/// recording grid.
+/// step's end, each rapier step, the impact instants and the recorded rows) and, on biped-dyn's
+/// plant, inside the integrator's steps on the dense output (`simulation::step_peaks`), not only
+/// the recording grid.
 #[derive(Clone, Debug, PartialEq, Default)]
 pub struct StepExtremes {
     /// max |u_i| per joint (N·m, 9).

@@ -2,7 +2,8 @@
 //! `record_period` on the global clock, plus each impact instant twice: the pre-impact row of
 //! step k and the post-impact row of step k + 1, after the eq. (13) reset), and the per-step
 //! extremes, taken at every instant the plant computes (each accepted integrator step's end,
-//! each rapier step, and the recorded rows), not only on the recording grid.
+//! each rapier step, and the recorded rows; biped-dyn's plant also inside its steps,
+//! `super::step_peaks`), not only on the recording grid.
 
 use super::outcome::{SimulationResult, StepExtremes};
 use crate::integrator::Stats;

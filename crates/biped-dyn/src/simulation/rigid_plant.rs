@@ -11,7 +11,8 @@
 //!   first);
 //!
 //! The phase ends without touchdown at the end of the allowed phase range (step too long).
-//! The step's extremes are taken at every accepted integrator step and at the recorded rows.
+//! The step's extremes are taken at every accepted integrator step and at the recorded rows,
+//! and located inside the steps on the dense output ([`super::step_peaks`]).
 
 use arc_core::control::Controller;
 use nalgebra::Vector3;
@@ -22,10 +23,11 @@ use super::hybrid_loop::{HybridPlant, Impact, Phase, Stop, Touchdown, failure};
 use super::outcome::FailureKind;
 use super::recording::Sample;
 use super::run::SimulationSetupError;
+use super::step_peaks::interior_peaks;
 use crate::gait::Gait;
 use crate::integrator::{
     Arming, Direction, Event, Failure, IntegrateOptions, Observer, Outcome as PhaseOutcome,
-    Sampling, integrate_until_observed,
+    Sampling, StepPolynomial, integrate_until_observed,
 };
 use crate::model::body;
 use crate::{NDOF, NPARAMS, Side, impact_map};
@@ -109,13 +111,40 @@ fn grid(from: f64, to: f64, period: f64) -> Vec<f64> {
         .collect()
 }
 
-/// Keeps the requested samples and every accepted step's end state.
-#[derive(Default)]
+/// Keeps the requested samples, every accepted step's end state and its dense output (the
+/// first `polys_used` of `polys`, whose buffers are reused from segment to segment), for
+/// states of dimension `n`.
 struct PhaseTrace {
+    n: usize,
     sample_t: Vec<f64>,
     sample_x: Vec<f64>,
     step_t: Vec<f64>,
     step_x: Vec<f64>,
+    polys: Vec<StepPolynomial>,
+    polys_used: usize,
+}
+
+impl PhaseTrace {
+    fn new(n: usize) -> Self {
+        Self {
+            n,
+            sample_t: Vec::new(),
+            sample_x: Vec::new(),
+            step_t: Vec::new(),
+            step_x: Vec::new(),
+            polys: Vec::new(),
+            polys_used: 0,
+        }
+    }
+
+    /// Empty, keeping the buffers.
+    fn clear(&mut self) {
+        self.sample_t.clear();
+        self.sample_x.clear();
+        self.step_t.clear();
+        self.step_x.clear();
+        self.polys_used = 0;
+    }
 }
 
 impl Observer for PhaseTrace {
@@ -127,6 +156,29 @@ impl Observer for PhaseTrace {
         self.step_t.push(t);
         self.step_x.extend_from_slice(x);
     }
+    fn dense_step(&mut self, t0: f64, t1: f64, dense: &dyn Fn(f64, &mut [f64])) {
+        if self.polys_used == self.polys.len() {
+            self.polys.push(StepPolynomial::default());
+        }
+        self.polys[self.polys_used].capture(t0, t1, self.n, dense);
+        self.polys_used += 1;
+    }
+}
+
+/// The channels of a step's extremes at (t, x): |u_i| (9) and ‖f̃‖.
+fn extreme_channels(
+    cl: &mut ClosedLoop<'_>,
+    t: f64,
+    x: &[f64],
+    held: Option<&[f64; NDOF]>,
+) -> Result<[f64; NDOF + 1], ClosedLoopError> {
+    let (u, f_norm) = applied(cl, t, x, held)?;
+    let mut g = [0.0; NDOF + 1];
+    for (gi, ui) in g.iter_mut().zip(u) {
+        *gi = ui.abs();
+    }
+    g[NDOF] = f_norm;
+    Ok(g)
 }
 
 /// How one integration segment ended.
@@ -295,6 +347,7 @@ impl HybridPlant for RigidPlant<'_> {
         };
         let mut cl = ClosedLoop::new(self.plant, controller, gait);
         cl.limit_evaluations(budget.rhs_evals_per_step);
+        let mut trace = PhaseTrace::new(x.len());
         // integrate the phase, segment by segment in sampled mode
         let (te, x_minus, held_u) = loop {
             let seg_end = segment_end(t);
@@ -335,7 +388,7 @@ impl HybridPlant for RigidPlant<'_> {
                     Some(u)
                 }
             };
-            let mut trace = PhaseTrace::default();
+            trace.clear();
             let steps_left = budget.steps_per_step.saturating_sub(steps_used);
             let options = options_for(
                 Sampling::At(grid(t, seg_end, config.record_period)),
@@ -365,17 +418,21 @@ impl HybridPlant for RigidPlant<'_> {
                 Ok::<(), ClosedLoopError>(())
             });
             recorded.map_err(|e| fail_here(&x, format!("recording: {e}")))?;
-            let extremes = trace.step_t.iter().enumerate().try_for_each(|(i, ts)| {
-                let (u, f_norm) = applied(
-                    &mut cl,
-                    *ts,
-                    &trace.step_x[i * n..(i + 1) * n],
-                    held.as_ref(),
-                )?;
-                recording.extreme(k, &u, f_norm);
-                Ok::<(), ClosedLoopError>(())
-            });
-            extremes.map_err(|e| fail_here(&x, format!("recording: {e}")))?;
+            let extremes = (|| {
+                let ends = trace.step_t.iter().enumerate().map(|(i, ts)| {
+                    let xi = &trace.step_x[i * n..(i + 1) * n];
+                    extreme_channels(&mut cl, *ts, xi, held.as_ref())
+                });
+                let ends = ends.collect::<Result<Vec<_>, _>>()?;
+                let polys = &trace.polys[..trace.polys_used];
+                let mut scratch = vec![0.0; n];
+                interior_peaks(&trace.step_t, &ends, polys, &mut scratch, |ts, xs| {
+                    extreme_channels(&mut cl, ts, xs, held.as_ref())
+                })
+            })();
+            let peaks = extremes.map_err(|e| fail_here(&x, format!("recording: {e}")))?;
+            let u_peak: [f64; NDOF] = std::array::from_fn(|i| peaks[i]);
+            recording.extreme(k, &u_peak, peaks[NDOF]);
             let segment = match run.outcome {
                 PhaseOutcome::Reached { t: te, x: xe } => Segment::Reached(te, xe),
                 PhaseOutcome::Event {
