@@ -17,6 +17,7 @@ pub mod batch;
 mod biped;
 pub mod cancel;
 pub mod certificate;
+pub mod closed_loop_timing;
 pub mod gait;
 pub mod impact;
 pub mod integrator;

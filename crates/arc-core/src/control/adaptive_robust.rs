@@ -27,6 +27,7 @@
 use nalgebra::{DMatrix, DVector};
 
 use crate::LinearInParameters;
+use crate::control::gain_matrix::GainMatrix;
 use crate::control::shared_law::{LawParts, SharedLaw, delegate_controller};
 use crate::control::{ArcGains, ControlError, RobustTerm, SmoothProjection};
 
@@ -82,13 +83,13 @@ pub(crate) fn arc_torque(
     f0: &DVector<f64>,
     y: &DMatrix<f64>,
     beta_used: &DVector<f64>,
-    k_xi: &DMatrix<f64>,
+    k_xi: &GainMatrix,
     xi: &DVector<f64>,
     u_r: Option<&DVector<f64>>,
 ) {
     u.copy_from(f0);
     u.gemv(1.0, y, beta_used, 1.0);
-    u.gemv(-1.0, k_xi, xi, 1.0);
+    k_xi.gemv(u.as_mut_slice(), -1.0, xi.as_slice(), 1.0);
     if let Some(u_r) = u_r {
         *u += u_r;
     }
@@ -102,8 +103,8 @@ pub(crate) fn adaptation_rate(
     beta_dot: &mut DVector<f64>,
     y: &DMatrix<f64>,
     xi: &DVector<f64>,
-    gamma: &DMatrix<f64>,
+    gamma: &GainMatrix,
 ) {
     tau.gemv_tr(1.0, y, xi, 0.0);
-    beta_dot.gemv(-1.0, gamma, tau, 0.0);
+    gamma.gemv(beta_dot.as_mut_slice(), -1.0, tau.as_slice(), 0.0);
 }

@@ -138,12 +138,23 @@ pub(crate) fn check_spd(
     Ok(())
 }
 
-/// Length check of a runtime input slice, as a [`ControlError::Dynamics`].
+/// Length check of a runtime input slice, as a [`ControlError::Dynamics`]. Inlined: the law
+/// checks every input of every evaluation, and the passing check is one comparison.
+#[inline]
 pub(crate) fn check_slice(what: &'static str, v: &[f64], len: usize) -> Result<(), ControlError> {
+    if v.len() == len {
+        return Ok(());
+    }
     check_len(what, v, len).map_err(ControlError::from)
 }
 
 /// Length and finiteness check of a runtime input slice, as a [`ControlError::Dynamics`].
+/// Inlined: the passing check is a comparison and one pass over the entries; the error is
+/// built out of line.
+#[inline]
 pub(crate) fn check_input(what: &'static str, v: &[f64], len: usize) -> Result<(), ControlError> {
+    if v.len() == len && v.iter().all(|x| x.is_finite()) {
+        return Ok(());
+    }
     crate::error::check_vector(what, v, len).map_err(ControlError::from)
 }

@@ -21,6 +21,7 @@ use nalgebra::{Complex, DMatrix, DVector, Dyn, LU, SVD, Schur};
 use crate::control::ControlError;
 use crate::control::checks::{MIN_RCOND, check_finite_matrix, check_input, check_shape};
 use crate::control::condition_c5::check_condition_c5;
+use crate::control::gain_matrix::GainMatrix;
 use crate::control::sliding_variable::SlidingVariable;
 use crate::stability::hurwitz::ITERATIONS_PER_ROW;
 use crate::stability::spectral_abscissa;
@@ -32,21 +33,15 @@ pub struct Compensator {
     /// Number of joints n = compensator order n_c.
     n: usize,
     /// A_c (n × n).
-    a_c: DMatrix<f64>,
+    a_c: GainMatrix,
     /// B_c (n × n).
-    b_c: DMatrix<f64>,
+    b_c: GainMatrix,
     /// C_c (n × n), invertible.
-    c_c: DMatrix<f64>,
+    c_c: GainMatrix,
     /// D_c (n × n).
-    d_c: DMatrix<f64>,
+    d_c: GainMatrix,
     /// LU factorisation of C_c, used by the reset.
     c_c_lu: LU<f64, Dyn, Dyn>,
-    /// Work copy of x_c (n).
-    x_c: DVector<f64>,
-    /// Work copy of e = q − q_d (n).
-    e: DVector<f64>,
-    /// Work copy of ė = q̇ − q̇_d (n).
-    ed: DVector<f64>,
     /// ẋ_c = A_c x_c + B_c e (n), output of the last evaluation.
     xc_dot: DVector<f64>,
     /// y_c = C_c x_c + D_c e (n), output of the last evaluation.
@@ -106,14 +101,11 @@ impl Compensator {
         let z = || DVector::zeros(n);
         Ok(Self {
             n,
-            a_c,
-            b_c,
-            c_c,
-            d_c,
+            a_c: GainMatrix::new(a_c),
+            b_c: GainMatrix::new(b_c),
+            c_c: GainMatrix::new(c_c),
+            d_c: GainMatrix::new(d_c),
             c_c_lu,
-            x_c: z(),
-            e: z(),
-            ed: z(),
             xc_dot: z(),
             y_c: z(),
             yc_dot: z(),
@@ -145,25 +137,25 @@ impl Compensator {
     /// A_c (n × n).
     #[must_use]
     pub fn a_c(&self) -> &DMatrix<f64> {
-        &self.a_c
+        self.a_c.matrix()
     }
 
     /// B_c (n × n).
     #[must_use]
     pub fn b_c(&self) -> &DMatrix<f64> {
-        &self.b_c
+        self.b_c.matrix()
     }
 
     /// C_c (n × n).
     #[must_use]
     pub fn c_c(&self) -> &DMatrix<f64> {
-        &self.c_c
+        self.c_c.matrix()
     }
 
     /// D_c (n × n).
     #[must_use]
     pub fn d_c(&self) -> &DMatrix<f64> {
-        &self.d_c
+        self.d_c.matrix()
     }
 
     fn build_a_z(
@@ -185,7 +177,7 @@ impl Compensator {
     /// Allocates; not for the control loop.
     #[must_use]
     pub fn a_z(&self) -> DMatrix<f64> {
-        Self::build_a_z(&self.a_c, &self.b_c, &self.c_c, &self.d_c)
+        Self::build_a_z(self.a_c(), self.b_c(), self.c_c(), self.d_c())
     }
 
     /// The 2n eigenvalues of A_z from its real Schur form, `None` when the Schur iteration
@@ -226,21 +218,34 @@ impl Compensator {
         check_input("ed", ed, n)?;
         check_input("qd_d", qd_d, n)?;
         check_input("qdd_d", qdd_d, n)?;
-        self.x_c.copy_from_slice(x_c);
-        self.e.copy_from_slice(e);
-        self.ed.copy_from_slice(ed);
-        // ẋ_c = A_c x_c + B_c e
-        self.xc_dot.gemv(1.0, &self.a_c, &self.x_c, 0.0);
-        self.xc_dot.gemv(1.0, &self.b_c, &self.e, 1.0);
-        // y_c = C_c x_c + D_c e
-        self.y_c.gemv(1.0, &self.c_c, &self.x_c, 0.0);
-        self.y_c.gemv(1.0, &self.d_c, &self.e, 1.0);
-        // ẏ_c = C_c ẋ_c + D_c ė
-        self.yc_dot.gemv(1.0, &self.c_c, &self.xc_dot, 0.0);
-        self.yc_dot.gemv(1.0, &self.d_c, &self.ed, 1.0);
-        self.sliding
-            .evaluate(ed, qd_d, qdd_d, self.y_c.as_slice(), self.yc_dot.as_slice());
+        self.evaluate_checked(x_c, e, ed, qd_d, qdd_d);
         Ok(())
+    }
+
+    /// [`Self::evaluate`] for inputs whose lengths (n) and finiteness the caller has checked.
+    pub(crate) fn evaluate_checked(
+        &mut self,
+        x_c: &[f64],
+        e: &[f64],
+        ed: &[f64],
+        qd_d: &[f64],
+        qdd_d: &[f64],
+    ) {
+        let (xc_dot, y_c, yc_dot) = (
+            self.xc_dot.as_mut_slice(),
+            self.y_c.as_mut_slice(),
+            self.yc_dot.as_mut_slice(),
+        );
+        // ẋ_c = A_c x_c + B_c e
+        self.a_c.gemv(xc_dot, 1.0, x_c, 0.0);
+        self.b_c.gemv(xc_dot, 1.0, e, 1.0);
+        // y_c = C_c x_c + D_c e
+        self.c_c.gemv(y_c, 1.0, x_c, 0.0);
+        self.d_c.gemv(y_c, 1.0, e, 1.0);
+        // ẏ_c = C_c ẋ_c + D_c ė
+        self.c_c.gemv(yc_dot, 1.0, xc_dot, 0.0);
+        self.d_c.gemv(yc_dot, 1.0, ed, 1.0);
+        self.sliding.evaluate(ed, qd_d, qdd_d, y_c, yc_dot);
     }
 
     /// ẋ_c (n) of the last [`Self::evaluate`].
@@ -306,10 +311,9 @@ impl Compensator {
             }
             .into());
         }
-        self.e.copy_from_slice(e);
         // tmp = −ė − D_c e
         self.tmp.copy_from_slice(ed);
-        self.tmp.gemv(-1.0, &self.d_c, &self.e, -1.0);
+        self.d_c.gemv(self.tmp.as_mut_slice(), -1.0, e, -1.0);
         if !self.c_c_lu.solve_mut(&mut self.tmp) {
             // Unreachable for a C_c accepted by `new`; reported rather than panicking.
             return Err(ControlError::gain("C_c", "LU solve failed (singular C_c)"));

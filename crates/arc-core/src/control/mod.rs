@@ -15,6 +15,7 @@
 //! | `condition_c5.rs` | A_z Hurwitz, by a test that always terminates | (C5) of Theorem 1 |
 //! | `robust_term.rs` | [`RobustTerm`]: u_r of eq. (12), h_s = ‖Y‖_F β_M + h_f | eq. (11)–(12), eq. (17), docs/model.md §4.3 |
 //! | `projection.rs` | [`SmoothProjection`]: π(β̂) | C3/C4, docs/model.md §4.3 |
+//! | `gain_matrix.rs` | a gain's product G x at the cost of its structure (diagonal or dense) | — |
 //! | `gains.rs` | [`ArcGains`]: all gains, paper values, validation | docs/model.md §4.2 |
 //! | `baselines/` | [`IoPd`] (Case 1), [`AdaptiveControl`] (Case 2, AC), [`RobustControl`] (Case 3, RC) | docs/model.md §4.4 |
 //! | `sampling.rs` | [`Discretization`], [`SampleSpec`]: sampled-data evaluation (explicit zero-order hold or implicit) | docs/model.md §4.6 |
@@ -38,6 +39,7 @@ mod compensator_step;
 mod condition_c5;
 pub mod controller;
 pub mod error;
+mod gain_matrix;
 mod gains;
 mod implicit_robust;
 mod projection;

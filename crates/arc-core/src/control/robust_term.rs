@@ -20,6 +20,7 @@ use crate::control::ControlError;
 use crate::control::checks::{
     check_input, check_non_negative, check_positive, check_slice, check_spd,
 };
+use crate::control::gain_matrix::GainMatrix;
 
 /// Which region of eq. (12) was active (for chattering diagnostics).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -51,7 +52,7 @@ pub struct RobustEvaluation {
 #[derive(Clone, Debug)]
 pub struct RobustTerm {
     /// K_s (n × n), symmetric positive definite.
-    k_s: DMatrix<f64>,
+    k_s: GainMatrix,
     /// φ > 0.
     phi: f64,
     /// ε1 > 0.
@@ -92,7 +93,7 @@ impl RobustTerm {
         check_non_negative("beta_M", beta_m)?;
         check_non_negative("h_f", h_f)?;
         Ok(Self {
-            k_s,
+            k_s: GainMatrix::new(k_s),
             phi,
             eps1,
             eps2,
@@ -125,13 +126,13 @@ impl RobustTerm {
     /// Number of joints n.
     #[must_use]
     pub fn ndof(&self) -> usize {
-        self.k_s.nrows()
+        self.k_s.matrix().nrows()
     }
 
     /// K_s (n × n).
     #[must_use]
     pub fn k_s(&self) -> &DMatrix<f64> {
-        &self.k_s
+        self.k_s.matrix()
     }
 
     /// β_M.
@@ -171,17 +172,18 @@ impl RobustTerm {
         let phi_h = self.phi / (h_s + self.eps1);
         let xi_norm = xi.iter().map(|v| v * v).sum::<f64>().sqrt();
         let xi_v = DVectorView::from_slice(xi, n);
-        let mut out = DVectorViewMut::from_slice(u_r, n);
         let (region, c1) = if xi_norm <= phi_h {
-            out.gemv(-1.0, &self.k_s, &xi_v, 0.0);
+            self.k_s.gemv(u_r, -1.0, xi, 0.0);
             (RobustRegion::BoundaryLayer, 0.0)
         } else if xi_norm <= (1.0 + self.eps2) * phi_h {
             let c1 = (xi_norm - phi_h) / (self.eps2 * phi_h);
             // −(1 − c1) K_s ξ − c1 h_s ξ/‖ξ‖
-            out.gemv(-(1.0 - c1), &self.k_s, &xi_v, 0.0);
+            self.k_s.gemv(u_r, -(1.0 - c1), xi, 0.0);
+            let mut out = DVectorViewMut::from_slice(u_r, n);
             out.axpy(-c1 * h_s / xi_norm, &xi_v, 1.0);
             (RobustRegion::Transition, c1)
         } else {
+            let mut out = DVectorViewMut::from_slice(u_r, n);
             out.copy_from(&xi_v);
             out.scale_mut(-h_s / xi_norm);
             (RobustRegion::Switching, 1.0)
@@ -239,15 +241,15 @@ impl RobustTerm {
             }
         };
         let (region, c1) = if xi_norm <= phi_h {
-            jac.copy_from(&self.k_s);
+            jac.copy_from(self.k_s.matrix());
             jac.neg_mut();
             (RobustRegion::BoundaryLayer, 0.0)
         } else if xi_norm <= (1.0 + self.eps2) * phi_h {
             let c1 = (xi_norm - phi_h) / (self.eps2 * phi_h);
-            jac.copy_from(&self.k_s);
+            jac.copy_from(self.k_s.matrix());
             jac.scale_mut(-(1.0 - c1));
             add_tangential(jac, c1 * h_s);
-            let k_xi = &self.k_s * xi_v;
+            let k_xi = self.k_s.matrix() * xi_v;
             let w = self.eps2 * phi_h * xi_norm;
             for i in 0..n {
                 let left = k_xi[i] - h_s * xi[i] / xi_norm;

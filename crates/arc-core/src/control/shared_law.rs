@@ -16,6 +16,7 @@ use nalgebra::{DMatrix, DVector};
 use crate::LinearInParameters;
 use crate::control::adaptive_robust::{adaptation_rate, arc_torque};
 use crate::control::checks::{check_input, check_slice};
+use crate::control::gain_matrix::GainMatrix;
 use crate::control::{
     Compensator, ControlError, Controller, Discretization, ReferenceSample, RobustEvaluation,
     RobustTerm, SampleSpec, SmoothProjection,
@@ -63,9 +64,9 @@ pub(crate) struct SharedLaw<M> {
     p: usize,
     comp: Compensator,
     /// K_ξ (n × n).
-    k_xi: DMatrix<f64>,
+    k_xi: GainMatrix,
     /// Γ (p × p) when adapting, `None` for a frozen estimate.
-    gamma: Option<DMatrix<f64>>,
+    gamma: Option<GainMatrix>,
     /// The smooth projection, `None` to use the raw estimate.
     projection: Option<SmoothProjection>,
     /// The robust term, `None` for u_r = 0.
@@ -172,8 +173,8 @@ impl<M: LinearInParameters + Send> SharedLaw<M> {
             n,
             p,
             comp: parts.comp,
-            k_xi: parts.k_xi,
-            gamma: parts.gamma,
+            k_xi: GainMatrix::new(parts.k_xi),
+            gamma: parts.gamma.map(GainMatrix::new),
             projection: parts.projection,
             robust: parts.robust,
             beta_hat0: parts.beta_hat0,
@@ -249,7 +250,8 @@ impl<M: LinearInParameters + Send> SharedLaw<M> {
             self.e[i] = q[i] - reference.q[i];
             self.ed[i] = qd[i] - reference.qd[i];
         }
-        Ok(())
+        check_input("e", self.e.as_slice(), n)?;
+        check_input("ed", self.ed.as_slice(), n)
     }
 
     /// Everything the law's torque is built from at (q, q̇, reference, state), after checking
@@ -268,13 +270,13 @@ impl<M: LinearInParameters + Send> SharedLaw<M> {
         self.load_errors(q, qd, reference, state)?;
         check_slice("u", u, n)?;
         check_slice("state_dot", state_dot, self.state_len())?;
-        self.comp.evaluate(
+        self.comp.evaluate_checked(
             &state[..n],
             self.e.as_slice(),
             self.ed.as_slice(),
             reference.qd,
             reference.qdd,
-        )?;
+        );
         self.model.regressor_into(
             q,
             qd,

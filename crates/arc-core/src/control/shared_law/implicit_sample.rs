@@ -212,7 +212,7 @@ impl<M: LinearInParameters + Send> SharedLaw<M> {
         // A = M̂/h + Ĉ + K_ξ, b = (M̂/h) ξ_k
         let xi = self.comp.xi_vec();
         sampler.a.copy_from(&sampler.c_hat);
-        sampler.a += &self.k_xi;
+        sampler.a += self.k_xi.matrix();
         sampler.a.zip_apply(&sampler.m_hat, |a, m| *a += m / period);
         sampler.b.gemv(1.0 / period, &sampler.m_hat, xi, 0.0);
         if let Some((xi_prev, u_s_prev)) = &sampler.previous {
@@ -265,7 +265,7 @@ impl<M: LinearInParameters + Send> SharedLaw<M> {
         );
         u.copy_from_slice(self.u.as_slice());
         let mut u_s = self.u_r.clone();
-        u_s.gemv(-1.0, &self.k_xi, &sampler.xi_next, 1.0);
+        u_s.gemv(-1.0, self.k_xi.matrix(), &sampler.xi_next, 1.0);
         sampler.previous = Some((xi.clone(), u_s));
         // the compensator exactly over the period, e held
         sampler.x_c.copy_from_slice(&state[..n]);
