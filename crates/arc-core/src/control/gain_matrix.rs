@@ -35,6 +35,7 @@ impl GainMatrix {
 
     /// y = α G x + β y for `x`, `y` of length n (checked by the caller); with β = 0, `y` is
     /// overwritten without being read. Allocation-free.
+    #[inline]
     pub(crate) fn gemv(&self, y: &mut [f64], alpha: f64, x: &[f64], beta: f64) {
         match &self.diagonal {
             Some(d) if beta == 0.0 => {
