@@ -590,6 +590,22 @@ impl Dopri5 {
         self.h_last = h;
     }
 
+    /// Re-evaluates f at the current point into the FSAL slot (one evaluation) after the
+    /// system's rhs changed there (a breakpoint, [`OdeSystem::enter_piece`]); the step-size
+    /// proposal, the controller's memory and the last step's dense output are kept.
+    ///
+    /// # Errors
+    /// Not initialised, a failing or non-finite rhs.
+    pub fn refresh_derivative<S: OdeSystem>(
+        &mut self,
+        sys: &mut S,
+    ) -> Result<(), Failure<S::Error>> {
+        if !self.initialized {
+            return Err(Failure::NotInitialized);
+        }
+        eval_rhs(sys, self.t, &self.y, &mut self.k1, &mut self.stats)
+    }
+
     /// Redo the last accepted step so that it ends at `t_e` ∈ [t_prev, t] (e.g. at a
     /// terminal event): one DOPRI5 step from (t_prev, x_prev) of size t_e − t_prev, so the
     /// new state has full step accuracy instead of the dense output's. Six rhs evaluations;

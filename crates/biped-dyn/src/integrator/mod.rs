@@ -306,6 +306,11 @@ pub struct IntegrateOptions {
     pub sampling: Sampling,
     /// Limit on accepted steps (default 100 000 000).
     pub max_steps: u64,
+    /// Step onto the system's breakpoints ([`OdeSystem::next_breakpoint`]) and integrate
+    /// each piece with the rhs of that piece ([`OdeSystem::enter_piece`]), so that no
+    /// adaptive step straddles a jump of f in t (default `true`; RK4 keeps its fixed grid
+    /// and ignores them).
+    pub breakpoints: bool,
 }
 
 impl Default for IntegrateOptions {
@@ -316,6 +321,7 @@ impl Default for IntegrateOptions {
             refine_event_state: true,
             sampling: Sampling::None,
             max_steps: 100_000_000,
+            breakpoints: true,
         }
     }
 }
@@ -376,6 +382,10 @@ trait Stepper {
     ) -> Result<(), Failure<S::Error>>;
     fn step<S: OdeSystem>(&mut self, sys: &mut S, t_bound: f64) -> Result<(), Failure<S::Error>>;
     fn truncate<S: OdeSystem>(&mut self, sys: &mut S, t_e: f64) -> Result<(), Failure<S::Error>>;
+    /// Whether the method steps onto breakpoints (adaptive methods; RK4 keeps its grid).
+    const STEPS_ONTO_BREAKPOINTS: bool;
+    /// f at the current point again, after the rhs changed there (a breakpoint).
+    fn refresh<S: OdeSystem>(&mut self, sys: &mut S) -> Result<(), Failure<S::Error>>;
     fn t(&self) -> f64;
     fn x(&self) -> &[f64];
     fn t_prev(&self) -> f64;
@@ -385,6 +395,10 @@ trait Stepper {
 }
 
 impl Stepper for Dopri5 {
+    const STEPS_ONTO_BREAKPOINTS: bool = true;
+    fn refresh<S: OdeSystem>(&mut self, sys: &mut S) -> Result<(), Failure<S::Error>> {
+        self.refresh_derivative(sys)
+    }
     fn init<S: OdeSystem>(
         &mut self,
         sys: &mut S,
@@ -421,6 +435,10 @@ impl Stepper for Dopri5 {
 }
 
 impl Stepper for Radau5 {
+    const STEPS_ONTO_BREAKPOINTS: bool = true;
+    fn refresh<S: OdeSystem>(&mut self, sys: &mut S) -> Result<(), Failure<S::Error>> {
+        self.refresh_derivative(sys)
+    }
     fn init<S: OdeSystem>(
         &mut self,
         sys: &mut S,
@@ -506,6 +524,10 @@ impl Rk4Stepper {
 }
 
 impl Stepper for Rk4Stepper {
+    const STEPS_ONTO_BREAKPOINTS: bool = false;
+    fn refresh<S: OdeSystem>(&mut self, sys: &mut S) -> Result<(), Failure<S::Error>> {
+        ode::eval_rhs(sys, self.t, &self.x1, &mut self.f1, &mut self.stats)
+    }
     fn init<S: OdeSystem>(
         &mut self,
         sys: &mut S,
@@ -707,6 +729,8 @@ pub fn integrate_until_observed<S: OdeSystem, O: Observer + ?Sized>(
             drive(&mut st, system, t0, x0, t_end, events, options, observer)
         }
     };
+    // back to f(t, x) as a function of t alone (the caller may evaluate it afterwards)
+    system.enter_piece(None);
     Ok(run)
 }
 
@@ -779,6 +803,18 @@ fn drive<St: Stepper, S: OdeSystem, O: Observer + ?Sized>(
         x: x0.to_vec(),
         failure,
     };
+    let pieces = options.breakpoints && St::STEPS_ONTO_BREAKPOINTS;
+    // the end of the current piece: the next breakpoint before t_end, else t_end
+    let piece_end = |sys: &S, t: f64| {
+        sys.next_breakpoint(t)
+            .filter(|b| *b > t && *b < t_end)
+            .unwrap_or(t_end)
+    };
+    let mut bound = t_end;
+    if pieces {
+        sys.enter_piece(Some(t0));
+        bound = piece_end(sys, t0);
+    }
     if let Err(f) = st.init(sys, t0, x0, t_end) {
         return finish(st, g_evals, failed_at_start(f));
     }
@@ -817,7 +853,7 @@ fn drive<St: Stepper, S: OdeSystem, O: Observer + ?Sized>(
             let o = fail(st, Failure::MaxSteps(steps));
             return finish(st, g_evals, o);
         }
-        if let Err(f) = st.step(sys, t_end) {
+        if let Err(f) = st.step(sys, bound) {
             let o = fail(st, f);
             return finish(st, g_evals, o);
         }
@@ -891,6 +927,15 @@ fn drive<St: Stepper, S: OdeSystem, O: Observer + ?Sized>(
         }
         samples.emit_upto(tb, st, &mut scratch, observer);
         observer.step(tb, st.x());
+        if pieces && tb >= bound && bound < t_end {
+            // on a breakpoint: the next piece's rhs from here, the method's state kept
+            sys.enter_piece(Some(tb));
+            if let Err(f) = st.refresh(sys) {
+                let o = fail(st, f);
+                return finish(st, g_evals, o);
+            }
+            bound = piece_end(sys, tb);
+        }
     }
     let o = Outcome::Reached {
         t: st.t(),

@@ -23,6 +23,19 @@ pub trait OdeSystem {
     /// # Errors
     /// A model failure at (t, x).
     fn rhs(&mut self, t: f64, x: &[f64], dx: &mut [f64]) -> Result<(), Self::Error>;
+
+    /// The first breakpoint after `t`: a time where f jumps in t (a held sample changes), so
+    /// that the adaptive drivers step onto it rather than across it (None: no breakpoint
+    /// ahead, the default). Must be > `t`.
+    fn next_breakpoint(&self, _t: f64) -> Option<f64> {
+        None
+    }
+
+    /// Makes the rhs evaluate the piece of f that starts at `t` (a breakpoint, or the start
+    /// of an integration) until the next call, at every time of that piece including its
+    /// end: f is then smooth over each step. `None` returns to f as a function of t alone
+    /// (the default does nothing).
+    fn enter_piece(&mut self, _start: Option<f64>) {}
 }
 
 impl<S: OdeSystem + ?Sized> OdeSystem for &mut S {
@@ -33,6 +46,12 @@ impl<S: OdeSystem + ?Sized> OdeSystem for &mut S {
     fn rhs(&mut self, t: f64, x: &[f64], dx: &mut [f64]) -> Result<(), Self::Error> {
         (**self).rhs(t, x, dx)
     }
+    fn next_breakpoint(&self, t: f64) -> Option<f64> {
+        (**self).next_breakpoint(t)
+    }
+    fn enter_piece(&mut self, start: Option<f64>) {
+        (**self).enter_piece(start);
+    }
 }
 
 impl<S: OdeSystem + ?Sized> OdeSystem for Box<S> {
@@ -42,6 +61,12 @@ impl<S: OdeSystem + ?Sized> OdeSystem for Box<S> {
     }
     fn rhs(&mut self, t: f64, x: &[f64], dx: &mut [f64]) -> Result<(), Self::Error> {
         (**self).rhs(t, x, dx)
+    }
+    fn next_breakpoint(&self, t: f64) -> Option<f64> {
+        (**self).next_breakpoint(t)
+    }
+    fn enter_piece(&mut self, start: Option<f64>) {
+        (**self).enter_piece(start);
     }
 }
 

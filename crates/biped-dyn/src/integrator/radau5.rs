@@ -814,6 +814,22 @@ impl Radau5 {
         Ok(())
     }
 
+    /// Re-evaluates f at the current point (one evaluation) after the system's rhs changed
+    /// there (a breakpoint, [`OdeSystem::enter_piece`]); the step-size proposal, the
+    /// Jacobian and its factorisations, and the last step's dense output are kept.
+    ///
+    /// # Errors
+    /// Not initialised, a failing or non-finite rhs.
+    pub fn refresh_derivative<S: OdeSystem>(
+        &mut self,
+        sys: &mut S,
+    ) -> Result<(), Failure<S::Error>> {
+        if !self.initialized {
+            return Err(Failure::NotInitialized);
+        }
+        eval_rhs(sys, self.t, &self.y, &mut self.f_y, &mut self.stats)
+    }
+
     /// Redo the last accepted step so that it ends at `t_e` ∈ [t_prev, t] (e.g. at a terminal
     /// event), with full step accuracy instead of the dense output's: the integration restarts
     /// from (t_prev, x_prev) with the last step size as proposal, so that normally one step

@@ -6,6 +6,14 @@
 //!
 //! with the plant's true masses β. The controller sees only (possibly noisy) measurements
 //! and its own model; f̃ acts on the plant only.
+//!
+//! The zero-order-held noise jumps at its sample instants t_k = k·Δ, the square-wave
+//! disturbance at its switches: they are the ODE's breakpoints
+//! ([`OdeSystem::next_breakpoint`]). The adaptive integrators step onto each of them and
+//! integrate every piece between two with its noise sample and sign held, including at the
+//! piece's end ([`OdeSystem::enter_piece`]), so that the rhs is smooth inside every step;
+//! outside such a driver (rows, RK4) both are the pure functions of t of `noise.rs` and
+//! `square_wave.rs`.
 
 use arc_core::DynamicsError;
 use arc_core::control::uncertainty::{SensorNoise, UnmodeledTerm};
@@ -50,11 +58,27 @@ pub fn measure(
     qd: &[f64],
     measured: &mut [f64; 2 * NDOF],
 ) -> Result<(), ControlError> {
+    measure_sample(noise, t, None, q, qd, measured)
+}
+
+/// [`measure`] with the noise of sample `held` (the piece's, see the module doc) instead of
+/// the sample of t when given.
+fn measure_sample(
+    noise: Option<&SensorNoise>,
+    t: f64,
+    held: Option<i64>,
+    q: &[f64],
+    qd: &[f64],
+    measured: &mut [f64; 2 * NDOF],
+) -> Result<(), ControlError> {
     measured[..NDOF].copy_from_slice(q);
     measured[NDOF..].copy_from_slice(qd);
     if let Some(noise) = noise {
         let mut eta = [0.0; 2 * NDOF];
-        noise.eval(t, &mut eta)?;
+        match held {
+            Some(k) => noise.eval_sample(k, &mut eta)?,
+            None => noise.eval(t, &mut eta)?,
+        }
         for (m, e) in measured.iter_mut().zip(eta) {
             *m += e;
         }
@@ -154,6 +178,8 @@ pub struct ClosedLoop<'a> {
     gait: &'a Gait,
     side: Side,
     held: Option<Held>,
+    // the noise sample of the piece the integrator is in (None: the sample of t)
+    piece_noise_sample: Option<i64>,
     // evaluations left in this phase's budget
     rhs_left: u64,
     rhs_budget: u64,
@@ -178,6 +204,7 @@ impl<'a> ClosedLoop<'a> {
             controller,
             gait,
             held: None,
+            piece_noise_sample: None,
             rhs_left: u64::MAX,
             rhs_budget: u64::MAX,
             q_d: [0.0; NDOF],
@@ -231,16 +258,27 @@ impl<'a> ClosedLoop<'a> {
     }
 
     /// Evaluates the reference and the controller at (t, x) into the scratch fields
-    /// (q_d, q̇_d, q̈_d, u, ẋ_ctrl), ignoring any hold.
+    /// (q_d, q̇_d, q̈_d, u, ẋ_ctrl), ignoring any hold; the noise is the sample of t.
     ///
     /// # Errors
     /// The reference or the controller failed.
     pub fn evaluate_control(&mut self, t: f64, x: &[f64]) -> Result<(), ClosedLoopError> {
+        self.evaluate_control_with(t, None, x)
+    }
+
+    /// [`ClosedLoop::evaluate_control`] with the noise of sample `noise_sample` when given.
+    fn evaluate_control_with(
+        &mut self,
+        t: f64,
+        noise_sample: Option<i64>,
+        x: &[f64],
+    ) -> Result<(), ClosedLoopError> {
         self.gait
             .sample(t, &mut self.q_d, &mut self.qd_d, &mut self.qdd_d)?;
         let (q, rest) = x.split_at(NDOF);
         let (qd, xc) = rest.split_at(NDOF);
-        measure(self.plant.noise.as_ref(), t, q, qd, &mut self.measured)?;
+        let noise = self.plant.noise.as_ref();
+        measure_sample(noise, t, noise_sample, q, qd, &mut self.measured)?;
         let reference = ReferenceSample {
             q: &self.q_d,
             qd: &self.qd_d,
@@ -329,7 +367,7 @@ impl OdeSystem for ClosedLoop<'_> {
         }
         self.rhs_left -= 1;
         match &self.held {
-            None => self.evaluate_control(t, x)?,
+            None => self.evaluate_control_with(t, self.piece_noise_sample, x)?,
             Some(held) => {
                 self.u = held.u;
                 self.state_dot.copy_from_slice(&held.state_dot);
@@ -349,5 +387,30 @@ impl OdeSystem for ClosedLoop<'_> {
             .forward_dynamics_into(q, qd, &self.tau, dqd)?;
         dxc.copy_from_slice(&self.state_dot);
         Ok(())
+    }
+
+    /// The next jump of the rhs in t after t: a noise instant while the controller measures
+    /// inside the ODE (no hold), or a switch of the unmodeled term (the square wave).
+    fn next_breakpoint(&self, t: f64) -> Option<f64> {
+        let noise = self
+            .plant
+            .noise
+            .as_ref()
+            .filter(|_| self.held.is_none())
+            .map(|noise| noise.sample_time(noise.sample_index(t).saturating_add(1)));
+        let switch = self.plant.unmodeled.as_ref().and_then(|f| f.next_switch(t));
+        match (noise, switch) {
+            (Some(a), Some(b)) => Some(a.min(b)),
+            (a, b) => a.or(b),
+        }
+    }
+
+    fn enter_piece(&mut self, start: Option<f64>) {
+        self.piece_noise_sample = start
+            .zip(self.plant.noise.as_ref())
+            .map(|(t, noise)| noise.sample_index(t));
+        if let Some(term) = &mut self.plant.unmodeled {
+            term.enter_piece(start);
+        }
     }
 }

@@ -44,6 +44,34 @@ pub trait UnmodeledTerm: Send {
     /// An a-priori bound on sup ‖f̃‖₂ over all (t, q, q̇), or `None` when the term is
     /// unbounded (e.g. viscous friction).
     fn norm_bound(&self) -> Option<f64>;
+
+    /// The first time after t where the term jumps in t (an integrator breakpoint); `None`
+    /// (the default) for a term continuous in t.
+    fn next_switch(&self, _t: f64) -> Option<f64> {
+        None
+    }
+
+    /// Holds the term's piece that starts at `start` (a switch, or the start of an
+    /// integration) at every time up to and including its end, so that an integrator
+    /// stepping onto the switches sees a term smooth over each step; `None` returns to the
+    /// function of t. The default (a term continuous in t) has nothing to hold.
+    fn enter_piece(&mut self, _start: Option<f64>) {}
+}
+
+/// The index k of t on the grid t_k = k·period (the floating-point products):
+/// t_k ≤ t < t_{k+1}, i.e. ⌊t/period⌋ corrected by one where the division rounds across a
+/// grid point (t_43 = 43·0.1 = 4.3, but 4.3/0.1 = 42.99999999999999); saturating beyond
+/// the i64 range.
+#[must_use]
+pub fn grid_index(t: f64, period: f64) -> i64 {
+    let k = (t / period).floor() as i64;
+    if k.saturating_add(1) as f64 * period <= t {
+        k.saturating_add(1)
+    } else if k as f64 * period > t {
+        k.saturating_sub(1)
+    } else {
+        k
+    }
 }
 
 /// Euclidean norm of a slice.

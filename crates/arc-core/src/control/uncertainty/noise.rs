@@ -1,17 +1,21 @@
 //! Deterministic sensor noise (docs/model.md §5 robustness studies [D]): per channel j
 //!
-//! n_j(t) = σ_j · g(seed, k, j),   k = ⌊t/Δ⌋,
+//! n_j(t) = σ_j · g(seed, k, j),   k = ⌊t/Δ⌋, i.e. t_k ≤ t < t_{k+1} with t_k = k·Δ,
 //!
 //! piecewise constant over each sample period Δ, with g a standard normal drawn from a hash of
 //! (seed, sample index k, channel j) — SplitMix64 mixing, then Box–Muller. Because the value
-//! is a pure function of t, an adaptive-step integrator that revisits or rejects steps sees the
-//! same noise, so runs are reproducible and step-size independent (up to the Δ grid).
+//! is a pure function of (seed, k, j), an adaptive-step integrator that revisits or rejects
+//! steps sees the same noise, so runs are reproducible and step-size independent (up to the Δ
+//! grid). The sample instants t_k are the floating-point products k·Δ and the index of t is
+//! taken against them ([`SensorNoise::sample_index`]), so a time exactly on an instant gets
+//! its new sample and an integrator that stops at the instants ([`SensorNoise::sample_time`])
+//! can hold one sample over each piece [t_k, t_{k+1}] ([`SensorNoise::eval_sample`]).
 
 use std::f64::consts::PI;
 
 use crate::control::ControlError;
 use crate::control::checks::check_slice;
-use crate::control::uncertainty::{Quantization, check_setting};
+use crate::control::uncertainty::{Quantization, check_setting, grid_index};
 
 /// SplitMix64 finaliser (Steele, Lea & Flood 2014): a bijective 64-bit mixer.
 fn splitmix64(mut z: u64) -> u64 {
@@ -102,10 +106,31 @@ impl SensorNoise {
         self.sigma.len()
     }
 
-    /// The sample index k = ⌊t/Δ⌋ (saturating for |t/Δ| beyond the i64 range).
+    /// The sample index k of t: t_k ≤ t < t_{k+1} for the instants t_k = k·Δ as computed by
+    /// [`SensorNoise::sample_time`] (⌊t/Δ⌋ corrected by one where the division rounds across
+    /// an instant, e.g. t_43 = 43·0.1 = 4.3 but 4.3/0.1 = 42.99999999999999; saturating for
+    /// |t/Δ| beyond the i64 range).
     #[must_use]
     pub fn sample_index(&self, t: f64) -> i64 {
-        (t / self.period).floor() as i64
+        grid_index(t, self.period)
+    }
+
+    /// The sample instant t_k = k·Δ (s), where sample k starts.
+    #[must_use]
+    pub fn sample_time(&self, k: i64) -> f64 {
+        k as f64 * self.period
+    }
+
+    /// Writes the noise (m) of sample k, held over [t_k, t_{k+1}), into `out`.
+    ///
+    /// # Errors
+    /// [`ControlError::Dynamics`] when `out` does not have length m.
+    pub fn eval_sample(&self, k: i64, out: &mut [f64]) -> Result<(), ControlError> {
+        check_slice("out", out, self.sigma.len())?;
+        for (j, (o, s)) in out.iter_mut().zip(&self.sigma).enumerate() {
+            *o = s * hashed_standard_normal(self.seed, k, j as u64);
+        }
+        Ok(())
     }
 
     /// Writes the noise (m) at time t into `out`.
@@ -114,12 +139,7 @@ impl SensorNoise {
     /// [`ControlError::Dynamics`] when `out` does not have length m or t is not finite.
     pub fn eval(&self, t: f64, out: &mut [f64]) -> Result<(), ControlError> {
         crate::control::checks::check_input("t", &[t], 1)?;
-        check_slice("out", out, self.sigma.len())?;
-        let k = self.sample_index(t);
-        for (j, (o, s)) in out.iter_mut().zip(&self.sigma).enumerate() {
-            *o = s * hashed_standard_normal(self.seed, k, j as u64);
-        }
-        Ok(())
+        self.eval_sample(self.sample_index(t), out)
     }
 }
 
@@ -143,6 +163,25 @@ mod tests {
         n3.eval(0.0101, &mut b).unwrap();
         assert_ne!(a, b);
         assert!(SensorNoise::new(1, 0.0, &[1.0]).is_err());
+    }
+
+    #[test]
+    fn sample_index_agrees_with_the_instants() {
+        let n = SensorNoise::new(3, 0.1, &[1.0]).unwrap();
+        // t_43 = 4.3, but 4.3 / 0.1 = 42.99999999999999: plain ⌊t/Δ⌋ gives 42
+        assert_eq!((n.sample_time(43) / 0.1).floor(), 42.0);
+        for k in -2000_i64..2000 {
+            let t = n.sample_time(k);
+            assert_eq!(n.sample_index(t), k, "at t_{k} = {t}");
+            assert_eq!(n.sample_index(t.next_down()), k - 1, "just before t_{k}");
+            assert_eq!(n.sample_index(t.next_up()), k, "just after t_{k}");
+        }
+        let (mut a, mut b) = ([0.0], [0.0]);
+        n.eval(4.35, &mut a).unwrap();
+        n.eval_sample(43, &mut b).unwrap();
+        assert_eq!(a, b);
+        n.eval(4.3, &mut a).unwrap();
+        assert_eq!(a, b, "an instant gets its new sample");
     }
 
     #[test]

@@ -76,6 +76,19 @@ impl UnmodeledTerm for SumOfTerms {
     fn norm_bound(&self) -> Option<f64> {
         self.terms.iter().map(|t| t.norm_bound()).sum()
     }
+
+    fn next_switch(&self, t: f64) -> Option<f64> {
+        self.terms
+            .iter()
+            .filter_map(|term| term.next_switch(t))
+            .reduce(f64::min)
+    }
+
+    fn enter_piece(&mut self, start: Option<f64>) {
+        for term in &mut self.terms {
+            term.enter_piece(start);
+        }
+    }
 }
 
 #[cfg(test)]
