@@ -45,9 +45,7 @@ def robustness_sample(case: str, k_xi: float, sample: int) -> Any:
     spec, _ = load_spec(ROOT / "examples" / "sweeps" / "paper_robustness.toml")
     plan = build_plan(spec)
     cell = next(
-        c
-        for c in plan.cells
-        if c.case == case and dict(c.grid)["controller.gains.k_xi"] == k_xi
+        c for c in plan.cells if c.case == case and dict(c.grid)["controller.gains.k_xi"] == k_xi
     )
     return to_setup(plan.run(cell.index * spec.samples + sample).setup)
 
@@ -140,7 +138,10 @@ def main() -> None:
             for method in ("dopri5", "radau5"):
                 r = in_checkout(path, run, method, args.rtol)
                 same = r["outcome"] == ref["outcome"] and r["steps"] == ref["steps"]
-                d = {k: max_diff(r[k], ref[k]) if same else math.inf for k in ("impact", "e_end", "beta")}
+                d = {
+                    k: max_diff(r[k], ref[k]) if same else math.inf
+                    for k in ("impact", "e_end", "beta")
+                }
                 ok = "yes" if max(d.values()) <= TARGET else "no"
                 print(
                     f"| {run} | {label} | {method.upper()} rtol {args.rtol:g} "
