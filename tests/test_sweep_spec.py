@@ -16,6 +16,7 @@ from arcbiped.sweep.spec import tomllib  # the stdlib parser, or tomli on Python
 ROOT = Path(__file__).resolve().parent.parent
 TINY = ROOT / "examples" / "sweeps" / "tiny.toml"
 PAPER = ROOT / "examples" / "sweeps" / "paper_robustness.toml"
+PAPER_1K = ROOT / "examples" / "sweeps" / "paper_robustness_1k.toml"
 
 
 def tiny() -> dict[str, Any]:
@@ -39,6 +40,15 @@ def test_example_specs_parse_and_count_runs() -> None:
     small, _ = load_spec(TINY)
     assert small.total_runs == 12
     assert small.cases[1].label == "arc_limited"
+
+
+def test_the_1k_spec_is_the_robustness_spec_with_125_samples() -> None:
+    spec, _ = load_spec(PAPER_1K)
+    assert spec.total_runs == 1000
+    base, big = (tomllib.loads(p.read_text()) for p in (PAPER, PAPER_1K))
+    for data in (base, big):
+        del data["sweep"]["name"], data["sweep"]["samples"]
+    assert big == base
 
 
 @pytest.mark.parametrize(
