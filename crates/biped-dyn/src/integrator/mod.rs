@@ -15,6 +15,11 @@
 //!   t, x) or a failure (step-size underflow, non-finite state or derivative, rhs error),
 //!   each with the time and the state — never a panic. An [`Observer`] receives samples at
 //!   requested times (through the dense output), non-terminal events and accepted steps.
+//!   Breakpoints: a system whose f jumps in t (a held sample) names the jumps
+//!   ([`OdeSystem::next_breakpoint`]); the adaptive methods step onto each one, continue
+//!   from it without re-initialising (only f there is evaluated again) and evaluate every
+//!   piece with its own rhs up to its end ([`OdeSystem::enter_piece`]), so no step straddles
+//!   a jump ([`IntegrateOptions::breakpoints`]).
 //!
 //! References: Hairer, Nørsett & Wanner, *Solving Ordinary Differential Equations I* (2nd ed.,
 //! Springer 1993), §II.1 (RK4), §II.4 (step-size control), §II.5 (DOPRI5), §II.6 (dense
