@@ -11,7 +11,9 @@ rad, σ_q̇ = 0.02 rad/s), and samples of ``examples/sweeps/paper_robustness.tom
 K_ξ = 60). Printed as one Markdown table.
 
     PYTHONPATH=python python bench/noise_breakpoints.py --before /work/main/python
-        [--samples 2 3] [--rtol 1e-8] [--reference-rtol 1e-11]
+        [--runs paper3 arc:60:2] [--rtol 1e-8] [--reference-rtol 1e-11]
+
+A run is ``paper3`` or ``CASE:K_XI:SAMPLE`` (a sample of the robustness spec's cell).
 """
 
 from __future__ import annotations
