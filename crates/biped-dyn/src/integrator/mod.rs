@@ -15,6 +15,11 @@
 //!   t, x) or a failure (step-size underflow, non-finite state or derivative, rhs error),
 //!   each with the time and the state — never a panic. An [`Observer`] receives samples at
 //!   requested times (through the dense output), non-terminal events and accepted steps.
+//!   Breakpoints: a system whose f jumps in t (a held sample) names the jumps
+//!   ([`OdeSystem::next_breakpoint`]); the adaptive methods step onto each one, continue
+//!   from it without re-initialising (only f there is evaluated again) and evaluate every
+//!   piece with its own rhs up to its end ([`OdeSystem::enter_piece`]), so no step straddles
+//!   a jump ([`IntegrateOptions::breakpoints`]).
 //!
 //! References: Hairer, Nørsett & Wanner, *Solving Ordinary Differential Equations I* (2nd ed.,
 //! Springer 1993), §II.1 (RK4), §II.4 (step-size control), §II.5 (DOPRI5), §II.6 (dense
@@ -308,6 +313,11 @@ pub struct IntegrateOptions {
     pub sampling: Sampling,
     /// Limit on accepted steps (default 100 000 000).
     pub max_steps: u64,
+    /// Step onto the system's breakpoints ([`OdeSystem::next_breakpoint`]) and integrate
+    /// each piece with the rhs of that piece ([`OdeSystem::enter_piece`]), so that no
+    /// adaptive step straddles a jump of f in t (default `true`; RK4 keeps its fixed grid
+    /// and ignores them).
+    pub breakpoints: bool,
 }
 
 impl Default for IntegrateOptions {
@@ -318,6 +328,7 @@ impl Default for IntegrateOptions {
             refine_event_state: true,
             sampling: Sampling::None,
             max_steps: 100_000_000,
+            breakpoints: true,
         }
     }
 }
@@ -382,6 +393,10 @@ trait Stepper {
     ) -> Result<(), Failure<S::Error>>;
     fn step<S: OdeSystem>(&mut self, sys: &mut S, t_bound: f64) -> Result<(), Failure<S::Error>>;
     fn truncate<S: OdeSystem>(&mut self, sys: &mut S, t_e: f64) -> Result<(), Failure<S::Error>>;
+    /// Whether the method steps onto breakpoints (adaptive methods; RK4 keeps its grid).
+    const STEPS_ONTO_BREAKPOINTS: bool;
+    /// f at the current point again, after the rhs changed there (a breakpoint).
+    fn refresh<S: OdeSystem>(&mut self, sys: &mut S) -> Result<(), Failure<S::Error>>;
     fn t(&self) -> f64;
     fn x(&self) -> &[f64];
     fn t_prev(&self) -> f64;
@@ -391,6 +406,10 @@ trait Stepper {
 }
 
 impl Stepper for Dopri5 {
+    const STEPS_ONTO_BREAKPOINTS: bool = true;
+    fn refresh<S: OdeSystem>(&mut self, sys: &mut S) -> Result<(), Failure<S::Error>> {
+        self.refresh_derivative(sys)
+    }
     fn init<S: OdeSystem>(
         &mut self,
         sys: &mut S,
@@ -427,6 +446,10 @@ impl Stepper for Dopri5 {
 }
 
 impl Stepper for Radau5 {
+    const STEPS_ONTO_BREAKPOINTS: bool = true;
+    fn refresh<S: OdeSystem>(&mut self, sys: &mut S) -> Result<(), Failure<S::Error>> {
+        self.refresh_derivative(sys)
+    }
     fn init<S: OdeSystem>(
         &mut self,
         sys: &mut S,
@@ -512,6 +535,10 @@ impl Rk4Stepper {
 }
 
 impl Stepper for Rk4Stepper {
+    const STEPS_ONTO_BREAKPOINTS: bool = false;
+    fn refresh<S: OdeSystem>(&mut self, sys: &mut S) -> Result<(), Failure<S::Error>> {
+        ode::eval_rhs(sys, self.t, &self.x1, &mut self.f1, &mut self.stats)
+    }
     fn init<S: OdeSystem>(
         &mut self,
         sys: &mut S,
@@ -713,6 +740,8 @@ pub fn integrate_until_observed<S: OdeSystem, O: Observer + ?Sized>(
             drive(&mut st, system, t0, x0, t_end, events, options, observer)
         }
     };
+    // back to f(t, x) as a function of t alone (the caller may evaluate it afterwards)
+    system.enter_piece(None);
     Ok(run)
 }
 
@@ -785,6 +814,18 @@ fn drive<St: Stepper, S: OdeSystem, O: Observer + ?Sized>(
         x: x0.to_vec(),
         failure,
     };
+    let pieces = options.breakpoints && St::STEPS_ONTO_BREAKPOINTS;
+    // the end of the current piece: the next breakpoint before t_end, else t_end
+    let piece_end = |sys: &S, t: f64| {
+        sys.next_breakpoint(t)
+            .filter(|b| *b > t && *b < t_end)
+            .unwrap_or(t_end)
+    };
+    let mut bound = t_end;
+    if pieces {
+        sys.enter_piece(Some(t0));
+        bound = piece_end(sys, t0);
+    }
     if let Err(f) = st.init(sys, t0, x0, t_end) {
         return finish(st, g_evals, failed_at_start(f));
     }
@@ -823,7 +864,7 @@ fn drive<St: Stepper, S: OdeSystem, O: Observer + ?Sized>(
             let o = fail(st, Failure::MaxSteps(steps));
             return finish(st, g_evals, o);
         }
-        if let Err(f) = st.step(sys, t_end) {
+        if let Err(f) = st.step(sys, bound) {
             let o = fail(st, f);
             return finish(st, g_evals, o);
         }
@@ -902,6 +943,15 @@ fn drive<St: Stepper, S: OdeSystem, O: Observer + ?Sized>(
         samples.emit_upto(tb, st, &mut scratch, observer);
         observer.dense_step(ta, tb, &|t, out| st.interp(t, out));
         observer.step(tb, st.x());
+        if pieces && tb >= bound && bound < t_end {
+            // on a breakpoint: the next piece's rhs from here, the method's state kept
+            sys.enter_piece(Some(tb));
+            if let Err(f) = st.refresh(sys) {
+                let o = fail(st, f);
+                return finish(st, g_evals, o);
+            }
+            bound = piece_end(sys, tb);
+        }
     }
     let o = Outcome::Reached {
         t: st.t(),
