@@ -38,28 +38,30 @@ pub(crate) fn forward_pass(
         Motion::zero()
     };
     for i in 0..model.nbodies() {
-        let s = model.joints[i].motion(1.0);
-        let x_up = &ws.x_up[i];
+        let joint = &model.joints[i];
+        let (x_up, up) = (&ws.x_up[i], model.up_structure[i]);
         let parent = model.parents[i];
         let (v, a) = match parent {
-            Some(p) => (x_up.apply_motion(&ws.v[p]), x_up.apply_motion(&ws.a[p])),
-            None => (Motion::zero(), x_up.apply_motion(&a_base)),
+            Some(p) => (
+                up.apply_motion(x_up, &ws.v[p]),
+                up.apply_motion(x_up, &ws.a[p]),
+            ),
+            None => (Motion::zero(), up.apply_motion(x_up, &a_base)),
         };
-        let v = v + s * qd[i];
-        let (w, s_qdr) = match reference {
-            Reference::Actual => (v, s * qd[i]),
+        let v = joint.add_motion(v, qd[i]);
+        let (w, qd_r_i) = match reference {
+            Reference::Actual => (v, qd[i]),
             Reference::Rates(qd_r) => {
-                let s_qdr = s * qd_r[i];
                 let w = match parent {
-                    Some(p) => x_up.apply_motion(&ws.w[p]) + s_qdr,
-                    None => s_qdr,
+                    Some(p) => up.apply_motion(x_up, &ws.w[p]),
+                    None => Motion::zero(),
                 };
-                (w, s_qdr)
+                (joint.add_motion(w, qd_r[i]), qd_r[i])
             }
         };
         ws.v[i] = v;
         ws.w[i] = w;
-        ws.a[i] = a + s * qdd_r[i] + v.cross_motion(&s_qdr);
+        ws.a[i] = joint.add_motion(a, qdd_r[i]) + joint.velocity_cross_motion(&v, qd_r_i);
     }
 }
 
@@ -100,7 +102,7 @@ pub(crate) fn backward_pass(model: &Model, ws: &mut Workspace, tau: &mut [f64]) 
     for i in (0..model.nbodies()).rev() {
         tau[i] = model.joints[i].project_force(&ws.f[i]);
         if let Some(p) = model.parents[i] {
-            let fp = ws.x_up[i].transpose_apply_force(&ws.f[i]);
+            let fp = model.up_structure[i].transpose_apply_force(&ws.x_up[i], &ws.f[i]);
             ws.f[p] += fp;
         }
     }

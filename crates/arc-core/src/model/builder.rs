@@ -35,6 +35,7 @@ impl ModelBuilder {
                 gravity: Vector3::new(0.0, 0.0, -STANDARD_GRAVITY),
                 tree_is_translation: Vec::new(),
                 massless: Vec::new(),
+                up_structure: Vec::new(),
             },
         }
     }

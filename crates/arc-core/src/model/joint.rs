@@ -3,6 +3,7 @@
 
 use nalgebra::{Matrix3, Vector3};
 
+use super::elementary_times;
 use crate::DynamicsError;
 use crate::spatial::{Force, Motion, Transform, rot_x, rot_y, rot_z};
 
@@ -184,13 +185,16 @@ impl Joint {
     ) -> Transform {
         match self.kind {
             JointKind::Revolute => {
-                let e = self.axis.rotation(q);
+                let rot = match (self.axis, tree_is_translation) {
+                    (_, true) => self.axis.rotation(q),
+                    (JointAxis::Coordinate { index, sign }, false) => {
+                        let (s, c) = (sign * q).sin_cos();
+                        elementary_times(index, s, c, &x_tree.rot)
+                    }
+                    (JointAxis::General(_), false) => self.axis.rotation(q) * x_tree.rot,
+                };
                 Transform {
-                    rot: if tree_is_translation {
-                        e
-                    } else {
-                        e * x_tree.rot
-                    },
+                    rot,
                     trans: x_tree.trans,
                 }
             }
@@ -212,6 +216,42 @@ impl Joint {
         }
     }
 
+    /// m + S q̇ for rate `rate` (one coordinate changed for a coordinate axis).
+    #[must_use]
+    #[inline]
+    pub(crate) fn add_motion(&self, m: Motion, rate: f64) -> Motion {
+        let mut out = m;
+        let part = match self.kind {
+            JointKind::Revolute => &mut out.ang,
+            JointKind::Prismatic => &mut out.lin,
+        };
+        match self.axis {
+            JointAxis::Coordinate { index, sign } => match index {
+                0 => part.x += sign * rate,
+                1 => part.y += sign * rate,
+                _ => part.z += sign * rate,
+            },
+            JointAxis::General(a) => *part += a * rate,
+        }
+        out
+    }
+
+    /// v × (S q̇) for rate `rate` (Featherstone eq. 2.31): (ω × u; v_O × u) for a revolute
+    /// joint and (0; ω × u) for a prismatic one, u = a q̇; for a coordinate axis each cross
+    /// product with u is two products.
+    #[must_use]
+    #[inline]
+    pub(crate) fn velocity_cross_motion(&self, v: &Motion, rate: f64) -> Motion {
+        let cross = |x: &Vector3<f64>| match self.axis {
+            JointAxis::Coordinate { index, sign } => cross_coordinate(x, index, sign * rate),
+            JointAxis::General(a) => x.cross(&(a * rate)),
+        };
+        match self.kind {
+            JointKind::Revolute => Motion::new(cross(&v.ang), cross(&v.lin)),
+            JointKind::Prismatic => Motion::new(Vector3::zeros(), cross(&v.ang)),
+        }
+    }
+
     /// Sᵀ f: the generalised force the joint transmits for body force f.
     #[must_use]
     #[inline]
@@ -220,5 +260,15 @@ impl Joint {
             JointKind::Revolute => self.axis.dot(&f.ang),
             JointKind::Prismatic => self.axis.dot(&f.lin),
         }
+    }
+}
+
+/// x × (t e_index).
+#[inline]
+fn cross_coordinate(x: &Vector3<f64>, index: usize, t: f64) -> Vector3<f64> {
+    match index {
+        0 => Vector3::new(0.0, x.z * t, -(x.y * t)),
+        1 => Vector3::new(-(x.z * t), 0.0, x.x * t),
+        _ => Vector3::new(x.y * t, -(x.x * t), 0.0),
     }
 }

@@ -3,7 +3,7 @@
 
 use nalgebra::Vector3;
 
-use super::Joint;
+use super::{Joint, UpStructure};
 use crate::spatial::{Inertia, PARAMS_PER_BODY, Transform};
 
 /// An immutable kinematic tree with one single-DOF joint per body, so nq = nv = n = bodies.
@@ -23,6 +23,9 @@ pub struct Model {
     /// Whether body i's inertia is exactly zero (a virtual link): its body force vanishes and
     /// the recursions skip it. Derived from `inertias` by [`Model::with_derived_flags`].
     pub(crate) massless: Vec<bool>,
+    /// What joint i and its tree transform fix of X_up's structure (the recursions' fast
+    /// paths). Derived by [`Model::with_derived_flags`].
+    pub(crate) up_structure: Vec<UpStructure>,
 }
 
 impl Model {
@@ -147,6 +150,7 @@ impl Model {
             gravity: self.gravity,
             tree_is_translation: Vec::new(),
             massless: Vec::new(),
+            up_structure: Vec::new(),
         }
         .with_derived_flags()
     }
@@ -162,6 +166,12 @@ impl Model {
             .inertias
             .iter()
             .map(|inertia| *inertia == Inertia::zero())
+            .collect();
+        self.up_structure = self
+            .joints
+            .iter()
+            .zip(&self.x_tree)
+            .map(|(joint, x_tree)| UpStructure::of(joint, x_tree))
             .collect();
         self
     }

@@ -1,67 +1,36 @@
-//! The Slotine–Li regressor of a [`ParameterSelection`] through the full regressor:
-//! Y = Y_π P and f0 = Y_π π₀ (docs/model.md §1.4), with Y_π (n × 10·nb) from
-//! [`full_regressor_into`] (body blocks, one structured product per body–ancestor pair) and the
-//! sparse P applied column by column: Y[:, c] = Σ_{terms t of c} Y_π[:, body_t] · π(D_t), over
-//! the non-zero entries of P and π₀ only (listed once, when the regressor is built).
-//!
-//! For choices of whole links this is several times cheaper than carrying p + 1 body-force
-//! columns through the backward pass ([`crate::algorithms::grouped_regressor_into`], which it
-//! equals up to rounding): the full regressor's cost does not grow with p, and P adds
-//! 10 · n multiply–adds per term.
+//! The Slotine–Li regressor of a [`ParameterSelection`]: Y = Y_π P and f0 = Y_π π₀
+//! (docs/model.md §1.4), evaluated by [`projected_regressor_into`] over the non-zero entries of
+//! P and π₀ (listed once, when the regressor is built) without forming Y_π: one motion transform
+//! and one structured row per body–ancestor pair, whatever p is. It equals
+//! [`crate::algorithms::full_regressor_into`] followed by P, and
+//! [`crate::algorithms::grouped_regressor_into`] (which carries p + 1 body-force columns through
+//! the backward pass), up to rounding.
 
 use nalgebra::{DMatrix, DVector};
 
 use super::parameters::ParameterSelection;
-use crate::algorithms::full_regressor_into;
-use crate::spatial::{Inertia, PARAMS_PER_BODY};
+use crate::algorithms::{RegressorPlan, projected_regressor_into};
 use crate::{DynamicsError, Model, Workspace};
 
-/// A selection's regressor with its scratch Y_π.
+/// A selection's regressor: the non-zero structure of its P and π₀.
 #[derive(Clone, Debug)]
 pub struct SelectedRegressor {
-    /// The non-zero entries of P and π₀ as (column of Y or `None` for f0, column of Y_π,
-    /// weight), in the order of the grouping's terms (zero weights dropped once, here).
-    entries: Vec<(Option<usize>, usize, f64)>,
-    nparams: usize,
-    y_full: DMatrix<f64>,
+    plan: RegressorPlan,
 }
 
 impl SelectedRegressor {
     /// The regressor of `selection` on `model`.
     #[must_use]
     pub fn new(model: &Model, selection: &ParameterSelection) -> Self {
-        let grouping = &selection.grouping;
-        let mut terms: Vec<_> = grouping
-            .terms()
-            .iter()
-            .map(|t| (Some(t.param), t.body, t.direction.to_params()))
-            .collect();
-        for (body, base) in grouping.base().iter().enumerate() {
-            if *base != Inertia::zero() {
-                terms.push((None, body, base.to_params()));
-            }
-        }
-        let entries = terms
-            .into_iter()
-            .flat_map(|(column, body, params)| {
-                params
-                    .into_iter()
-                    .enumerate()
-                    .filter(|(_, w)| *w != 0.0)
-                    .map(move |(k, w)| (column, PARAMS_PER_BODY * body + k, w))
-            })
-            .collect();
         Self {
-            entries,
-            nparams: grouping.nparams(),
-            y_full: DMatrix::zeros(model.ndof(), PARAMS_PER_BODY * model.nbodies()),
+            plan: RegressorPlan::new(model, &selection.grouping),
         }
     }
 
     /// p, the number of columns of Y.
     #[must_use]
     pub fn nparams(&self) -> usize {
-        self.nparams
+        self.plan.nparams()
     }
 
     /// Writes Y (n × p) and f0 (n) with M q̈_r + C(q, q̇) q̇_r + G = Y β + f0.
@@ -84,28 +53,7 @@ impl SelectedRegressor {
         y: &mut DMatrix<f64>,
         f0: &mut DVector<f64>,
     ) -> Result<(), DynamicsError> {
-        let n = model.ndof();
-        if y.shape() != (n, self.nparams) || f0.len() != n {
-            return Err(DynamicsError::DimensionMismatch {
-                what: "regressor outputs (Y, f0)",
-                expected: format!("({n}x{}, {n})", self.nparams),
-                got: format!("({}x{}, {})", y.nrows(), y.ncols(), f0.len()),
-            });
-        }
-        full_regressor_into(model, ws, q, qd, qd_r, qdd_r, &mut self.y_full)?;
-        y.fill(0.0);
-        f0.fill(0.0);
-        let full = self.y_full.as_slice();
-        for &(column, source, weight) in &self.entries {
-            let out = match column {
-                Some(c) => &mut y.as_mut_slice()[c * n..(c + 1) * n],
-                None => f0.as_mut_slice(),
-            };
-            for (o, v) in out.iter_mut().zip(&full[source * n..(source + 1) * n]) {
-                *o += weight * v;
-            }
-        }
-        Ok(())
+        projected_regressor_into(model, ws, &self.plan, q, qd, qd_r, qdd_r, y, f0)
     }
 
     /// Y (N × n × p, row-major) and f0 (N × n) for each row of (q, q̇, q̇_r, q̈_r) (N × n).
@@ -127,7 +75,7 @@ impl SelectedRegressor {
         y_out: &mut [f64],
         f0_out: &mut [f64],
     ) -> Result<(), DynamicsError> {
-        let (n, p) = (model.ndof(), self.nparams);
+        let (n, p) = (model.ndof(), self.plan.nparams());
         let rows = q.len() / n.max(1);
         let inputs = [("q", q), ("qd", qd), ("qd_r", qd_r), ("qdd_r", qdd_r)];
         for (what, values) in inputs {
