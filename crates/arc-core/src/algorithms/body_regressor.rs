@@ -16,7 +16,7 @@
 
 use nalgebra::{Matrix3, Vector3};
 
-use crate::spatial::{Motion, PARAMS_PER_BODY, Transform, skew};
+use crate::spatial::{Motion, PARAMS_PER_BODY, skew};
 
 /// Index pairs (a, b) of the rotational-inertia parameters I_xx, I_xy, I_yy, I_xz, I_yz, I_zz.
 const INERTIA_ENTRIES: [(usize, usize); 6] = [(0, 0), (0, 1), (1, 1), (0, 2), (1, 2), (2, 2)];
@@ -83,59 +83,5 @@ impl BodyRegressor {
             m.ang.dot(&r[4]),
             m.ang.dot(&r[5]),
         ]
-    }
-}
-
-/// K in base coordinates, Xᵀ K for X the transform from the base to the body: the ten columns
-/// as forces in base coordinates (so that a joint motion s in base coordinates gives the row
-/// sᵀ Xᵀ K without transforming s into the body), stored as six rows of ten.
-#[derive(Clone, Copy, Debug)]
-pub(crate) struct BaseRegressor {
-    rows: [[f64; PARAMS_PER_BODY]; 6],
-}
-
-impl BodyRegressor {
-    /// Xᵀ K column by column, Xᵀ (n; f) = (Eᵀ n + r × Eᵀ f; Eᵀ f) for X = (E, r), using the
-    /// blocks' structure: the mass column (0; β) has no moment, the first-moment columns'
-    /// moments −β × e_k become −(Eᵀ β) × (Eᵀ e_k), the rotational-inertia columns have no force.
-    #[must_use]
-    pub(crate) fn in_base(&self, x: &Transform) -> BaseRegressor {
-        let et = x.rot.transpose();
-        let r = &x.trans;
-        let mut rows = [[0.0; PARAMS_PER_BODY]; 6];
-        let mut set = |k: usize, ang: &Vector3<f64>, lin: &Vector3<f64>| {
-            for a in 0..3 {
-                rows[a][k] = ang[a];
-                rows[3 + a][k] = lin[a];
-            }
-        };
-        let beta = et * self.beta;
-        set(0, &r.cross(&beta), &beta);
-        let lin_block = et * self.first_moment_lin;
-        for k in 0..3 {
-            let lin = lin_block.column(k).into_owned();
-            let ang = r.cross(&lin) - beta.cross(&et.column(k));
-            set(1 + k, &ang, &lin);
-        }
-        for (k, col) in self.rot_inertia_ang.iter().enumerate() {
-            set(4 + k, &(et * col), &Vector3::zeros());
-        }
-        BaseRegressor { rows }
-    }
-}
-
-impl BaseRegressor {
-    /// The row sᵀ (Xᵀ K) for a motion s in base coordinates.
-    #[must_use]
-    #[inline]
-    pub(crate) fn row(&self, s: &Motion) -> [f64; PARAMS_PER_BODY] {
-        let coefficients = [s.ang.x, s.ang.y, s.ang.z, s.lin.x, s.lin.y, s.lin.z];
-        let mut out = [0.0; PARAMS_PER_BODY];
-        for (c, row) in coefficients.iter().zip(&self.rows) {
-            for (o, v) in out.iter_mut().zip(row) {
-                *o += c * v;
-            }
-        }
-        out
     }
 }

@@ -13,14 +13,15 @@
 
 use std::ops::Range;
 
-use nalgebra::{DMatrix, DVector};
+use nalgebra::{DMatrix, DVector, Vector3};
 
 use super::body_regressor::BodyRegressor;
 use super::kinematics::kinematics_with_base_unchecked;
 use super::recursion::{Reference, body_force, forward_pass};
 use super::{validate, world};
 use crate::grouping::GroupTerm;
-use crate::spatial::{Inertia, PARAMS_PER_BODY};
+use crate::model::JointKind;
+use crate::spatial::{Inertia, Motion, PARAMS_PER_BODY};
 use crate::{DynamicsError, Model, ParameterGrouping, Workspace};
 
 /// A direction with at most this many non-zero parameters is read off the row m ᵀ K (one
@@ -193,19 +194,22 @@ pub fn projected_regressor_into(
         let (v, w, a) = (&ws.v[i], &ws.w[i], &ws.a[i]);
         let rows = &plan.row_entries[terms.rows.clone()];
         let x_base = &ws.x_base[i];
-        let k = (terms.block.is_some() || !rows.is_empty())
-            .then(|| BodyRegressor::new(v, w, a).in_base(x_base));
+        let k = (terms.block.is_some() || !rows.is_empty()).then(|| BodyRegressor::new(v, w, a));
         let force_terms = &plan.force_terms[terms.forces.clone()];
         ws.f_cols.clear();
         ws.f_cols.extend(
-            force_terms.iter().map(|(direction, _)| {
-                x_base.transpose_apply_force(&body_force(direction, v, w, a))
-            }),
+            force_terms
+                .iter()
+                .map(|(direction, _)| body_force(direction, v, w, a)),
         );
         let mut j = i;
         loop {
-            // joint j's motion in base coordinates
-            let m = &ws.s_world[j];
+            // joint j's motion in body i's coordinates (a prismatic joint's has no angular part)
+            let s = &ws.s_world[j];
+            let m = &match model.joints[j].kind {
+                JointKind::Prismatic => Motion::new(Vector3::zeros(), x_base.rot * s.lin),
+                JointKind::Revolute => x_base.apply_motion(s),
+            };
             if let Some(k) = &k {
                 let row = k.row(m);
                 if let Some(c) = terms.block {

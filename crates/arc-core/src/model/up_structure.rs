@@ -93,7 +93,7 @@ impl UpStructure {
     }
 
     /// X m for the transform `x` of this structure.
-    #[inline]
+    #[inline(always)]
     pub(crate) fn apply_motion(self, x: &Transform, m: &Motion) -> Motion {
         match self {
             Self::Translation => Motion {
@@ -109,7 +109,7 @@ impl UpStructure {
     }
 
     /// Xᵀ f for the transform `x` of this structure.
-    #[inline]
+    #[inline(always)]
     pub(crate) fn transpose_apply_force(self, x: &Transform, f: &Force) -> Force {
         match self {
             Self::Translation => Force {
