@@ -18,9 +18,6 @@ use nalgebra::{Matrix3, Vector3};
 
 use crate::spatial::{Motion, PARAMS_PER_BODY, skew};
 
-/// Index pairs (a, b) of the rotational-inertia parameters I_xx, I_xy, I_yy, I_xz, I_yz, I_zz.
-const INERTIA_ENTRIES: [(usize, usize); 6] = [(0, 0), (0, 1), (1, 1), (0, 2), (1, 2), (2, 2)];
-
 /// K(v, w, a) by its non-zero blocks (see the module doc).
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct BodyRegressor {
@@ -39,24 +36,26 @@ impl BodyRegressor {
     pub(crate) fn new(v: &Motion, w: &Motion, a: &Motion) -> Self {
         let (omega_v, omega_w) = (&v.ang, &w.ang);
         let omega_ref = a.ang - omega_v.cross(omega_w) * 0.5;
-        let first_moment_lin = skew(&omega_ref)
-            + (omega_w * omega_v.transpose() + omega_v * omega_w.transpose()) * 0.5
-            - Matrix3::from_diagonal_element(omega_v.dot(omega_w));
-        // E = e_a e_bᵀ + e_b e_aᵀ (a ≠ b) or e_a e_aᵀ: column z(a, b) + z(b, a) or z(a, a)
-        // with z(a, b) = e_a ω'_b + ½[(ω_v × e_a) ω_w,b + (ω_w × e_a) ω_v,b]
-        let (cross_v, cross_w) = (skew(omega_v), skew(omega_w));
-        let z = |a: usize, b: usize| -> Vector3<f64> {
-            let mut col = (cross_v.column(a) * omega_w[b] + cross_w.column(a) * omega_v[b]) * 0.5;
-            col[a] += omega_ref[b];
-            col
-        };
-        let rot_inertia_ang = INERTIA_ENTRIES.map(|(ia, ib)| {
-            if ia == ib {
-                z(ia, ia)
-            } else {
-                z(ia, ib) + z(ib, ia)
-            }
-        });
+        // U = ½(ω_w ω_vᵀ + ω_v ω_wᵀ), symmetric; its column b is u_b = ½(ω_v ω_w,b + ω_w ω_v,b)
+        let u = (omega_w * omega_v.transpose() + omega_v * omega_w.transpose()) * 0.5;
+        let first_moment_lin =
+            skew(&omega_ref) + u - Matrix3::from_diagonal_element(omega_v.dot(omega_w));
+        // E = e_a e_bᵀ + e_b e_aᵀ (a ≠ b) or e_a e_aᵀ: column z(a, b) + z(b, a) or z(a, a) with
+        // z(a, b) = e_a ω'_b + ½[(ω_v × e_a) ω_w,b + (ω_w × e_a) ω_v,b] = u_b × e_a + ω'_b e_a
+        let (u0, u1, u2) = (u.column(0), u.column(1), u.column(2));
+        let z0 = |ub: &Vector3<f64>, wb: f64| Vector3::new(wb, ub.z, -ub.y);
+        let z1 = |ub: &Vector3<f64>, wb: f64| Vector3::new(-ub.z, wb, ub.x);
+        let z2 = |ub: &Vector3<f64>, wb: f64| Vector3::new(ub.y, -ub.x, wb);
+        let (u0, u1, u2) = (u0.into_owned(), u1.into_owned(), u2.into_owned());
+        let w = &omega_ref;
+        let rot_inertia_ang = [
+            z0(&u0, w.x),
+            z0(&u1, w.y) + z1(&u0, w.x),
+            z1(&u1, w.y),
+            z0(&u2, w.z) + z2(&u0, w.x),
+            z1(&u2, w.z) + z2(&u1, w.y),
+            z2(&u2, w.z),
+        ];
         Self {
             beta: a.lin + omega_w.cross(&v.lin),
             first_moment_lin,
