@@ -92,11 +92,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         );
         black_box(&y);
     }
-    println!(
-        "n = {n}, p = {}, calls = {calls}, tau[0] = {:.6e}, Y[0, 0] = {:.6e}",
+    let summary = format!(
+        "n = {n}, p = {}, calls = {calls}, tau[0] = {:.6e}, Y[0, 0] = {:.6e}\n",
         regressor.nparams(),
         tau[0],
         y[(0, 0)]
     );
+    std::io::Write::write_all(&mut std::io::stdout(), summary.as_bytes())?;
     Ok(())
 }
