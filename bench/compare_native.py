@@ -65,11 +65,11 @@ ROWS: tuple[Row, ...] = (
     ),
     Row("mass matrix vs crba (upper only)", "mass_matrix", "crba", "crba as returned"),
     Row("Coriolis matrix C(q, q̇)", "coriolis_matrix", "coriolis_matrix", ""),
-    Row("regressor 9×90 (full)", "regressor_9x90", "regressor_9x90", ""),
+    Row("regressor 9×90 (full)", "regressor_9x90", "joint_torque_regressor", ""),
     Row(
         "regressor 9×3 (Slotine–Li, grouped) vs 9×90",
         "regressor_9x3",
-        "regressor_9x90",
+        "joint_torque_regressor",
         "target ≤ 0.5×",
     ),
     Row("forward dynamics vs aba", "forward_dynamics", "forward_dynamics", ""),
@@ -87,7 +87,7 @@ TARGETS: tuple[tuple[str, str, str, float], ...] = (
     (
         "9×3 regressor ≤ ½ Pinocchio computeJointTorqueRegressor",
         "regressor_9x3",
-        "regressor_9x90",
+        "joint_torque_regressor",
         0.5,
     ),
     ("RNEA ≤ 1× Pinocchio rnea", "rnea", "rnea", 1.0),
@@ -131,15 +131,15 @@ def target_dir() -> Path:
     return Path(env) if env else REPO / "target"
 
 
-def cargo_example(name: str) -> Path:
-    """Builds a biped-dyn example in release; returns its executable."""
+def cargo_example(name: str, package: str = "biped-dyn") -> Path:
+    """Builds an example of `package` in release; returns its executable."""
     out = run(
         [
             "cargo",
             "build",
             "--release",
             "-p",
-            "biped-dyn",
+            package,
             "--example",
             name,
             "--message-format=json-render-diagnostics",
@@ -322,6 +322,25 @@ def callgrind_run(binary: Path, args: Sequence[str], out_file: Path, what: str) 
             *args,
         ],
         f"callgrind run of {what}",
+    )
+    return out_file
+
+
+def callgrind_run_toggled(cmd: Sequence[str], toggle: str, out_file: Path) -> Path:
+    """Runs `cmd` under callgrind collecting only inside functions matching `toggle` (a
+    callgrind --toggle-collect pattern), so that setup outside them is not counted."""
+    if shutil.which("valgrind") is None:
+        raise BenchError("--callgrind: valgrind is not installed")
+    run(
+        [
+            "valgrind",
+            "--tool=callgrind",
+            "--collect-atstart=no",
+            f"--toggle-collect={toggle}",
+            f"--callgrind-out-file={out_file}",
+            *cmd,
+        ],
+        f"callgrind run of {cmd[0]}",
     )
     return out_file
 

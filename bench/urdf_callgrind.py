@@ -10,7 +10,10 @@ by ``itertools.starmap`` (C-level loops without Python frames), and callgrind co
 the imports (``callgrind_control --zero``); their inclusive counts divided by the number of
 calls are the per-call counts. Run from the repository root::
 
-    python -m bench.urdf_callgrind [--calls 2000]
+    python -m bench.urdf_callgrind [--calls 2000] [--robots NAME ...] [--operations OP ...]
+
+(each row is one valgrind run of a Python process, a few minutes on a loaded machine; the
+options pick rows, e.g. ``--robots "double pendulum" UR5``).
 
 Needs valgrind. Results are printed, not stored.
 """
@@ -120,6 +123,8 @@ def count(robot: str, operation: str, calls: int) -> tuple[float, float]:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--calls", type=int, default=2000)
+    parser.add_argument("--robots", nargs="+", choices=ROBOTS, default=list(ROBOTS))
+    parser.add_argument("--operations", nargs="+", choices=OPERATIONS, default=list(OPERATIONS))
     parser.add_argument("--inner", nargs=3, metavar=("ROBOT", "OPERATION", "CALLS"))
     args = parser.parse_args()
     if args.inner:
@@ -128,8 +133,8 @@ def main() -> None:
     print("instructions per Python call (callgrind), arcbiped / Pinocchio\n")
     print("| robot | call | arcbiped | Pinocchio | ratio |")
     print("|---|---|---:|---:|---:|")
-    for robot in ROBOTS:
-        for operation in OPERATIONS:
+    for robot in args.robots:
+        for operation in args.operations:
             ours, theirs = count(robot, operation, args.calls)
             print(f"| {robot} | {operation} | {ours:.0f} | {theirs:.0f} | {ours / theirs:.2f} |")
 

@@ -1,12 +1,24 @@
 // Pinocchio side of the arcbiped-vs-Pinocchio comparison: the same methodology as
 // `cargo run --release -p biped-dyn --example dynamics_timings [BATCHES CALLS]`
-// (crates/biped-dyn/examples/dynamics_timings.rs) on the same 256 LCG states
-// (crates/biped-dyn/src/timing.rs, `bench_states`):
+// (crates/biped-dyn/examples/dynamics_timings.rs) and
+// `cargo run --release -p arc-core --example urdf_timings URDF BASE [BATCHES CALLS]`
+// (crates/arc-core/examples/urdf_timings.rs) on the same 256 LCG states
+// (crates/biped-dyn/src/timing.rs, `bench_states`, generalised to n coordinates):
 //   per operation: one warm-up batch, then BATCHES batches of CALLS calls cycling over the
 //   256 states; the reported figure is the median over batches of ns per call.
 //
-// Usage: pinocchio_timings URDF [BATCHES CALLS]
-// Output: JSON {"unit": ..., "timings": {op: ns}, "model": {...}} on stdout.
+// Usage: pinocchio_timings URDF [BATCHES CALLS] [--joints NAME,...] [--free-flyer] [--ops OP,...]
+//   --joints: arcbiped's q order by joint name; the states are drawn in that order (n = the
+//     number of names) and mapped into Pinocchio's q and v by name (a continuous joint's q
+//     entry θ becomes (cos θ, sin θ)). Without it the states are in Pinocchio's own order and
+//     every joint must have nq = nv = 1 (the biped).
+//   --free-flyer: the root is Pinocchio's free-flyer joint; the first six names must then be
+//     arcbiped's floating-base coordinates (x, y, z, yaw, pitch, roll): q gets the position and
+//     the quaternion of R = R_z(yaw) R_y(pitch) R_x(roll), v and the accelerations take the
+//     six numbers as they are (the cost of these algorithms does not depend on the values).
+//   --ops: time only these operations (default: all of kOperations).
+// Output: JSON {"unit": ..., "timings": {op: ns}, "model": {...}} on stdout; the model's
+// "rnea_state0" is τ of state 0 in the states' order (arcbiped's with --joints).
 //
 // Each timed operation sits in its own non-inlined `op_*` function, so that under callgrind the
 // inclusive cost of `op_<name>` divided by its call count is the instruction count per call
@@ -21,12 +33,14 @@
 #include <algorithm>
 #include <array>
 #include <chrono>
+#include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
 #include <iostream>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -51,7 +65,8 @@ struct State
   Vec q, qd, qdr, qddr;
 };
 
-// Exactly `bench_states` of crates/biped-dyn/src/timing.rs: state k is [q, qd, qdr, qddr],
+// Exactly `bench_states` of crates/biped-dyn/src/timing.rs (for n = 9; the same stream for any
+// n, as crates/arc-core/examples/urdf_timings.rs draws it): state k is [q, qd, qdr, qddr],
 // filled in that order from one LCG stream; q scaled by 0.6, the others by 1.5.
 std::vector<State> bench_states(int count, int ndof)
 {
@@ -115,7 +130,7 @@ __attribute__((noinline)) double op_coriolis_matrix(const Model & m, Data & d, c
   return pinocchio::computeCoriolisMatrix(m, d, s.q, s.qd)(0, 1);
 }
 
-__attribute__((noinline)) double op_regressor_9x90(const Model & m, Data & d, const State & s)
+__attribute__((noinline)) double op_joint_torque_regressor(const Model & m, Data & d, const State & s)
 {
   return pinocchio::computeJointTorqueRegressor(m, d, s.q, s.qd, s.qddr)(0, 0);
 }
@@ -139,14 +154,15 @@ struct Operation
   OpFn fn;
 };
 
-// Names as in arcbiped's report where the operation corresponds (rnea, mass_matrix,
-// coriolis_matrix, regressor_9x90, forward_dynamics); crba and nonlinear_effects are extra.
+// Names as in arcbiped's reports where the operation corresponds (rnea, mass_matrix,
+// coriolis_matrix, forward_dynamics); crba, joint_torque_regressor (n x 10 njoints) and
+// nonlinear_effects are Pinocchio's own.
 const std::array<Operation, 7> kOperations = {{
   {"rnea", op_rnea},
   {"mass_matrix", op_mass_matrix},
   {"crba", op_crba},
   {"coriolis_matrix", op_coriolis_matrix},
-  {"regressor_9x90", op_regressor_9x90},
+  {"joint_torque_regressor", op_joint_torque_regressor},
   {"forward_dynamics", op_forward_dynamics},
   {"nonlinear_effects", op_nonlinear_effects},
 }};
@@ -160,6 +176,99 @@ int parse_count(const char * arg, int fallback)
   if (end == arg || *end != '\0' || value < 0)
     throw std::invalid_argument(std::string("not a non-negative integer: ") + arg);
   return std::max(1, static_cast<int>(value));
+}
+
+std::vector<std::string> split_commas(const std::string & text)
+{
+  std::vector<std::string> parts;
+  std::stringstream stream(text);
+  std::string part;
+  while (std::getline(stream, part, ','))
+    if (!part.empty())
+      parts.push_back(part);
+  return parts;
+}
+
+// Where one coordinate of the states' order lives in Pinocchio's q and v.
+struct Coordinate
+{
+  int idx_q;
+  int idx_v;
+  int nq; // 1, or 2 for a continuous joint's (cos θ, sin θ)
+};
+
+constexpr std::array<const char *, 6> kFloatingNames = {
+  "floating_base_x",   "floating_base_y",     "floating_base_z",
+  "floating_base_yaw", "floating_base_pitch", "floating_base_roll"};
+
+// The coordinates of `names` (the states' order) in the model; with `free_flyer` the first six
+// names are the floating base's, mapped to the free-flyer's v entries 0..5 (q is set apart).
+std::vector<Coordinate>
+coordinates(const Model & model, const std::vector<std::string> & names, bool free_flyer)
+{
+  std::vector<Coordinate> out;
+  std::vector<bool> covered(static_cast<std::size_t>(model.nv), false);
+  for (std::size_t k = 0; k < names.size(); ++k)
+  {
+    Coordinate c{};
+    if (free_flyer && k < kFloatingNames.size())
+    {
+      if (names[k] != kFloatingNames[k])
+        throw std::runtime_error(
+          "--free-flyer: name " + std::to_string(k) + " must be " + kFloatingNames[k]);
+      c = {-1, static_cast<int>(k), 0};
+    }
+    else
+    {
+      const pinocchio::JointIndex id = model.getJointId(names[k]);
+      if (id >= static_cast<pinocchio::JointIndex>(model.njoints))
+        throw std::runtime_error("no joint named " + names[k] + " in the URDF");
+      if (model.nvs[id] != 1)
+        throw std::runtime_error("joint " + names[k] + " has nv != 1");
+      c = {model.idx_qs[id], model.idx_vs[id], model.nqs[id]};
+      if (c.nq != 1 && c.nq != 2)
+        throw std::runtime_error("joint " + names[k] + " has nq not in {1, 2}");
+    }
+    if (covered[static_cast<std::size_t>(c.idx_v)])
+      throw std::runtime_error("joint " + names[k] + " given twice");
+    covered[static_cast<std::size_t>(c.idx_v)] = true;
+    out.push_back(c);
+  }
+  if (std::find(covered.begin(), covered.end(), false) != covered.end())
+    throw std::runtime_error("--joints does not name every degree of freedom of the model");
+  return out;
+}
+
+// A state in the states' order as Pinocchio's (q, v, v, a).
+State to_pinocchio(
+  const Model & model, const std::vector<Coordinate> & coords, bool free_flyer, const State & s)
+{
+  State out{Vec::Zero(model.nq), Vec::Zero(model.nv), Vec::Zero(model.nv), Vec::Zero(model.nv)};
+  for (std::size_t k = 0; k < coords.size(); ++k)
+  {
+    const Coordinate & c = coords[k];
+    const Eigen::Index i = static_cast<Eigen::Index>(k);
+    if (c.nq == 1)
+      out.q[c.idx_q] = s.q[i];
+    else if (c.nq == 2)
+    {
+      out.q[c.idx_q] = std::cos(s.q[i]);
+      out.q[c.idx_q + 1] = std::sin(s.q[i]);
+    }
+    out.qd[c.idx_v] = s.qd[i];
+    out.qdr[c.idx_v] = s.qdr[i];
+    out.qddr[c.idx_v] = s.qddr[i];
+  }
+  if (free_flyer)
+  {
+    const Eigen::Quaterniond quat(
+      Eigen::AngleAxisd(s.q[3], Eigen::Vector3d::UnitZ())
+      * Eigen::AngleAxisd(s.q[4], Eigen::Vector3d::UnitY())
+      * Eigen::AngleAxisd(s.q[5], Eigen::Vector3d::UnitX()));
+    out.q.head<3>() = s.q.head<3>();
+    out.q.segment<4>(3) = quat.coeffs(); // (x, y, z, w), Pinocchio's order
+  }
+  return out;
 }
 
 std::string json_escape(const std::string & s)
@@ -180,24 +289,61 @@ int main(int argc, char ** argv)
 {
   try
   {
-    if (argc < 2 || argc > 4)
+    std::vector<const char *> positional;
+    std::vector<std::string> names;
+    std::vector<std::string> ops;
+    bool free_flyer = false;
+    for (int k = 1; k < argc; ++k)
     {
-      std::cerr << "usage: " << argv[0] << " URDF [BATCHES CALLS]\n";
+      const std::string arg = argv[k];
+      if ((arg == "--joints" || arg == "--ops") && k + 1 < argc)
+        (arg == "--joints" ? names : ops) = split_commas(argv[++k]);
+      else if (arg == "--free-flyer")
+        free_flyer = true;
+      else
+        positional.push_back(argv[k]);
+    }
+    if (positional.empty() || positional.size() > 3 || (free_flyer && names.empty()))
+    {
+      std::cerr << "usage: " << argv[0]
+                << " URDF [BATCHES CALLS] [--joints NAME,...] [--free-flyer] [--ops OP,...]\n"
+                   "  (--free-flyer needs --joints)\n";
       return 2;
     }
-    const int batches = parse_count(argc > 2 ? argv[2] : nullptr, kDefaultBatches);
-    const int calls = parse_count(argc > 3 ? argv[3] : nullptr, kDefaultCalls);
+    const int batches = parse_count(positional.size() > 1 ? positional[1] : nullptr, kDefaultBatches);
+    const int calls = parse_count(positional.size() > 2 ? positional[2] : nullptr, kDefaultCalls);
 
     Model model;
-    pinocchio::urdf::buildModel(argv[1], model); // fixed base: the root link is not jointed
-    if (model.nq != model.nv)
-      throw std::runtime_error("expected nq == nv (revolute joints only)");
+    if (free_flyer)
+      pinocchio::urdf::buildModel(positional[0], pinocchio::JointModelFreeFlyer(), model);
+    else
+      pinocchio::urdf::buildModel(positional[0], model); // fixed base: the root link is not jointed
     Data data(model);
-    const std::vector<State> states = bench_states(kStates, model.nv);
+    std::vector<State> states;
+    std::vector<Coordinate> coords;
+    if (names.empty())
+    {
+      if (model.nq != model.nv)
+        throw std::runtime_error("expected nq == nv (revolute joints only) without --joints");
+      states = bench_states(kStates, model.nv);
+    }
+    else
+    {
+      coords = coordinates(model, names, free_flyer);
+      for (const State & s : bench_states(kStates, static_cast<int>(names.size())))
+        states.push_back(to_pinocchio(model, coords, free_flyer, s));
+    }
+    for (const std::string & op : ops)
+      if (std::none_of(kOperations.begin(), kOperations.end(), [&op](const Operation & o) {
+            return op == o.name;
+          }))
+        throw std::runtime_error("unknown operation " + op);
 
     std::vector<std::string> entries;
     for (const Operation & op : kOperations)
     {
+      if (!ops.empty() && std::find(ops.begin(), ops.end(), op.name) == ops.end())
+        continue;
       std::vector<double> per_call;
       per_call.reserve(static_cast<std::size_t>(batches));
       for (int batch = 0; batch <= batches; ++batch)
@@ -231,7 +377,8 @@ int main(int argc, char ** argv)
       joints << (j > 1 ? ", " : "") << '"' << json_escape(model.names[j]) << ":"
              << json_escape(model.joints[j].shortname()) << '"';
     for (int j = 0; j < tau0.size(); ++j)
-      tau << (j > 0 ? ", " : "") << tau0[j];
+      tau << (j > 0 ? ", " : "")
+          << tau0[coords.empty() ? j : coords[static_cast<std::size_t>(j)].idx_v];
 
     std::ostringstream json;
     json << "{\n  \"unit\": \"ns per call (median of " << batches << " batches of " << calls

@@ -15,7 +15,7 @@ use pyo3::prelude::*;
 use pyo3::sync::MutexExt;
 use std::sync::{Mutex, MutexGuard, PoisonError};
 
-use crate::conv::{self, Batch};
+use crate::conv::{self, Batch, OutVector, Vector};
 use crate::errors::{ErrorKind, OrRaise, new_err};
 
 /// A matrix and a vector returned together: (R, p) of a frame or (Y, f0) of the regressor.
@@ -91,11 +91,15 @@ pub struct PyRobot {
 /// Python code runs while it is held, and it is never held across a release of the GIL: the
 /// batched calls work on a copy) and builds its outputs after unlocking; a call waiting for it
 /// detaches from the interpreter (`lock_py_attached`). Calls from several threads run one
-/// after the other and give the serial results.
+/// after the other and give the serial results. The regressor's outputs Y (n × p) and f0 (n)
+/// are sized once, when the selection is made; a call copies them out (Y row-major) before
+/// unlocking and into the new numpy arrays after.
 #[derive(Clone)]
 struct RobotScratch {
     regressor: SelectedRegressor,
     ws: Workspace,
+    y: DMatrix<f64>,
+    f0: DVector<f64>,
 }
 
 impl PyRobot {
@@ -117,24 +121,18 @@ impl PyRobot {
         self.scratch(py).clone()
     }
 
-    /// A zero Y (n × p) and f0 (n) of [`Self::regressor`], sized for the selection.
-    fn regressor_buffers(&self) -> (DMatrix<f64>, DVector<f64>) {
-        let n = self.robot.ndof();
-        (
-            DMatrix::zeros(n, self.selection.names.len()),
-            DVector::zeros(n),
-        )
-    }
-
     fn with_selection(
         py: Python<'_>,
         robot: Robot,
         choices: &[UncertainParameter],
     ) -> PyResult<Self> {
         let selection = robot.select_parameters(choices).or_raise(py)?;
+        let n = robot.ndof();
         let scratch = RobotScratch {
             regressor: SelectedRegressor::new(robot.model(), &selection),
             ws: Workspace::new(robot.model()),
+            y: DMatrix::zeros(n, selection.names.len()),
+            f0: DVector::zeros(n),
         };
         Ok(Self {
             scratch: Mutex::new(scratch),
@@ -143,10 +141,16 @@ impl PyRobot {
         })
     }
 
-    fn read(&self, py: Python<'_>, name: &str, obj: &Bound<'_, PyAny>) -> PyResult<Vec<f64>> {
+    /// A finite length-n input (on the stack for small robots).
+    fn read<'py>(
+        &self,
+        py: Python<'_>,
+        name: &str,
+        obj: &Bound<'py, PyAny>,
+    ) -> PyResult<Vector<'py>> {
         let v = conv::read_vector(name, obj, self.robot.ndof())?;
         conv::ensure_finite(py, name, v.as_slice())?;
-        Ok(v.into_vec())
+        Ok(v)
     }
 
     fn read_rows<'py>(
@@ -323,7 +327,12 @@ impl PyRobot {
         let q = self.read(py, "q", q)?;
         let n = self.robot.ndof();
         let mut m = DMatrix::zeros(n, n);
-        let done = mass_matrix_into(self.robot.model(), &mut self.scratch(py).ws, &q, &mut m);
+        let done = mass_matrix_into(
+            self.robot.model(),
+            &mut self.scratch(py).ws,
+            q.as_slice(),
+            &mut m,
+        );
         done.or_raise(py)?;
         Ok(conv::matrix_out(py, &m))
     }
@@ -341,8 +350,8 @@ impl PyRobot {
         let done = coriolis_matrix_into(
             self.robot.model(),
             &mut self.scratch(py).ws,
-            &q,
-            &qd,
+            q.as_slice(),
+            qd.as_slice(),
             &mut c,
         );
         done.or_raise(py)?;
@@ -356,10 +365,15 @@ impl PyRobot {
         q: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let q = self.read(py, "q", q)?;
-        let mut g = vec![0.0; q.len()];
-        let done = gravity_into(self.robot.model(), &mut self.scratch(py).ws, &q, &mut g);
+        let mut g = OutVector::zeros(self.robot.ndof());
+        let done = gravity_into(
+            self.robot.model(),
+            &mut self.scratch(py).ws,
+            q.as_slice(),
+            g.as_mut_slice(),
+        );
         done.or_raise(py)?;
-        Ok(conv::vector_out(py, &g))
+        Ok(conv::vector_out(py, g.as_slice()))
     }
 
     /// τ = M q̈ + C q̇ + G (RNEA), shape (n,).
@@ -372,17 +386,17 @@ impl PyRobot {
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let (q, qd) = (self.read(py, "q", q)?, self.read(py, "qd", qd)?);
         let qdd = self.read(py, "qdd", qdd)?;
-        let mut tau = vec![0.0; q.len()];
+        let mut tau = OutVector::zeros(self.robot.ndof());
         let done = rnea_into(
             self.robot.model(),
             &mut self.scratch(py).ws,
-            &q,
-            &qd,
-            &qdd,
-            &mut tau,
+            q.as_slice(),
+            qd.as_slice(),
+            qdd.as_slice(),
+            tau.as_mut_slice(),
         );
         done.or_raise(py)?;
-        Ok(conv::vector_out(py, &tau))
+        Ok(conv::vector_out(py, tau.as_slice()))
     }
 
     /// q̈ = M⁻¹(τ − C q̇ − G), shape (n,).
@@ -397,17 +411,17 @@ impl PyRobot {
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let (q, qd) = (self.read(py, "q", q)?, self.read(py, "qd", qd)?);
         let tau = self.read(py, "tau", tau)?;
-        let mut qdd = vec![0.0; q.len()];
+        let mut qdd = OutVector::zeros(self.robot.ndof());
         let done = forward_dynamics_into(
             self.robot.model(),
             &mut self.scratch(py).ws,
-            &q,
-            &qd,
-            &tau,
-            &mut qdd,
+            q.as_slice(),
+            qd.as_slice(),
+            tau.as_slice(),
+            qdd.as_mut_slice(),
         );
         done.or_raise(py)?;
-        Ok(conv::vector_out(py, &qdd))
+        Ok(conv::vector_out(py, qdd.as_slice()))
     }
 
     /// The frame's orientation R (3, 3; frame axes as columns, world coordinates) and origin
@@ -423,7 +437,7 @@ impl PyRobot {
         let q = self.read(py, "q", q)?;
         let placement = self
             .robot
-            .frame_placement(&mut self.scratch(py).ws, &q, frame);
+            .frame_placement(&mut self.scratch(py).ws, q.as_slice(), frame);
         let (r, p) = placement.or_raise(py)?;
         Ok((conv::matrix_out(py, &r), conv::vector_out(py, p.as_slice())))
     }
@@ -440,7 +454,7 @@ impl PyRobot {
         let q = self.read(py, "q", q)?;
         let placement = self
             .robot
-            .frame_placement(&mut self.scratch(py).ws, &q, frame);
+            .frame_placement(&mut self.scratch(py).ws, q.as_slice(), frame);
         let (_, p) = placement.or_raise(py)?;
         Ok(conv::vector_out(py, p.as_slice()))
     }
@@ -458,9 +472,9 @@ impl PyRobot {
     ) -> PyResult<Bound<'py, PyArray2<f64>>> {
         let q = self.read(py, "q", q)?;
         let mut jac = DMatrix::zeros(6, self.robot.ndof());
-        let done = self
-            .robot
-            .frame_jacobian_into(&mut self.scratch(py).ws, &q, frame, &mut jac);
+        let done =
+            self.robot
+                .frame_jacobian_into(&mut self.scratch(py).ws, q.as_slice(), frame, &mut jac);
         done.or_raise(py)?;
         Ok(conv::matrix_out(py, &jac))
     }
@@ -477,24 +491,30 @@ impl PyRobot {
     ) -> PyResult<MatrixAndVector<'py>> {
         let (q, qd) = (self.read(py, "q", q)?, self.read(py, "qd", qd)?);
         let (qdr, qddr) = (self.read(py, "qdr", qdr)?, self.read(py, "qddr", qddr)?);
-        let (mut y, mut f0) = self.regressor_buffers();
-        let done = {
+        let n = self.robot.ndof();
+        let mut f0 = OutVector::zeros(n);
+        let y = {
             let mut guard = self.scratch(py);
             let st = &mut *guard;
-            st.regressor.regressor_into(
+            let done = st.regressor.regressor_into(
                 self.robot.model(),
                 &mut st.ws,
-                &q,
-                &qd,
-                &qdr,
-                &qddr,
-                &mut y,
-                &mut f0,
-            )
+                q.as_slice(),
+                qd.as_slice(),
+                qdr.as_slice(),
+                qddr.as_slice(),
+                &mut st.y,
+                &mut st.f0,
+            );
+            done.map(|()| {
+                f0.as_mut_slice().copy_from_slice(st.f0.as_slice());
+                conv::row_major(&st.y)
+            })
         };
-        done.or_raise(py)?;
+        let y = y.or_raise(py)?;
+        let p = self.selection.names.len();
         Ok((
-            conv::matrix_out(py, &y),
+            conv::matrix_from_row_major(py, (n, p), &y)?,
             conv::vector_out(py, f0.as_slice()),
         ))
     }
