@@ -1,10 +1,11 @@
 """The single-state calls of ``arcbiped.Robot`` read every input layout the same way.
 
-A float64 vector of up to 16 entries is read entry by entry into a stack buffer, a longer one
-by memcpy (or entry by entry when strided), anything else is converted first
-(crates/arc-py/src/conv.rs). Each layout must give exactly what the batched form gives for the
-same state (its rows are read by another path, a borrowed (N, n) array), for a robot below and
-one above that length; bad shapes and non-finite entries are errors naming the argument.
+A C-contiguous float64 vector is copied by memcpy, a strided one through a numpy view, anything
+else is converted first (crates/arc-py/src/conv.rs); the regressor's outputs come out of
+buffers sized once per robot. Each layout must give exactly what the batched form gives for the
+same state (its rows are read by another path, a borrowed (N, n) array), for a short and a long
+chain; outputs are fresh arrays; bad shapes and non-finite entries are errors naming the
+argument.
 """
 
 from __future__ import annotations
@@ -17,7 +18,7 @@ import pytest
 import arcbiped
 from urdf_models import chain_urdf
 
-SIZES = [3, 20]  # below and above the 16 entries kept on the stack
+SIZES = [3, 20]
 
 Layout = Callable[[np.ndarray], object]
 LAYOUTS: dict[str, Layout] = {

@@ -75,12 +75,16 @@ impl PyBiped {
         self.state(py).inner.clone()
     }
 
-    /// A finite length-9 input, on the stack.
-    fn read(py: Python<'_>, name: &str, obj: &Bound<'_, PyAny>) -> PyResult<[f64; NDOF]> {
+    fn read<'py>(py: Python<'py>, name: &str, obj: &Bound<'py, PyAny>) -> PyResult<Vec<f64>> {
         let v = conv::read_vector(name, obj, NDOF)?;
         conv::ensure_finite(py, name, v.as_slice())?;
+        Ok(v.into_vec())
+    }
+
+    fn read_state(py: Python<'_>, name: &str, obj: &Bound<'_, PyAny>) -> PyResult<[f64; NDOF]> {
+        let v = Self::read(py, name, obj)?;
         let mut out = [0.0; NDOF];
-        out.copy_from_slice(v.as_slice());
+        out.copy_from_slice(&v);
         Ok(out)
     }
 
@@ -565,7 +569,10 @@ impl PyBiped {
     )> {
         let mut guard = self.state(py);
         let st = &mut *guard;
-        let (q, qd) = (Self::read(py, "q", q)?, Self::read(py, "qd", qd)?);
+        let (q, qd) = (
+            Self::read_state(py, "q", q)?,
+            Self::read_state(py, "qd", qd)?,
+        );
         let out = impact_map(st.inner.params(), st.inner.side(), &q, &qd).or_raise(py)?;
         Ok((
             conv::vector_out(py, &out.q_plus),
@@ -590,7 +597,10 @@ impl PyBiped {
     ) -> PyResult<Bound<'py, PyDict>> {
         let mut guard = self.state(py);
         let st = &mut *guard;
-        let (q, qd) = (Self::read(py, "q", q)?, Self::read(py, "qd", qd)?);
+        let (q, qd) = (
+            Self::read_state(py, "q", q)?,
+            Self::read_state(py, "qd", qd)?,
+        );
         let out = impact_map(st.inner.params(), st.inner.side(), &q, &qd).or_raise(py)?;
         let v = &out.validity;
         let d = PyDict::new(py);

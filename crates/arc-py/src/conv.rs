@@ -5,70 +5,31 @@
 //! float32, integers, lists) and checks the shape strictly:
 //! `ShapeError("q: expected shape (9,), got (3, 3)")`. Strings, booleans, complex and object
 //! data are rejected with a `TypeMismatchError` (an `ArcError` and a `TypeError`). A C-contiguous float64 batch is borrowed without a
-//! copy; a float64 vector (any strides) of up to [`INLINE`] entries is read entry by entry into
-//! a stack buffer (no heap allocation and no numpy borrow registration, which costs more than
-//! the copy at these lengths), a longer one is memcpy'd; anything else is converted once.
-//! Finiteness is checked by [`ensure_finite`] (the core re-checks at its own entry points).
+//! copy, a C-contiguous float64 vector is memcpy'd (cheaper than a numpy borrow at n = 9);
+//! anything else is converted once. Finiteness is checked by [`ensure_finite`] (the core
+//! re-checks at its own entry points).
 //!
-//! Outputs are new C-order float64 arrays: [`vector_out`] (n, copied from a slice, e.g. an
-//! [`OutVector`] on the stack), [`matrix_out`] (n × p from a nalgebra matrix),
-//! [`matrix_from_row_major`] (copied from a row-major buffer, e.g. made by [`row_major`]),
-//! [`batch_vectors_out`] (N × n) and [`batch_matrices_out`] (N × n × p) from row-major buffers
-//! (taken over without a copy).
+//! Outputs are new C-order float64 arrays: [`vector_out`] (n), [`matrix_out`] (n × p from a
+//! nalgebra matrix), [`batch_vectors_out`] (N × n) and [`batch_matrices_out`] (N × n × p) from
+//! row-major buffers.
 
-use numpy::ndarray::{Array2, Array3, ArrayView2};
+use numpy::ndarray::{Array2, Array3};
 use numpy::{
     IntoPyArray, PyArray1, PyArray2, PyArray3, PyArrayDescrMethods, PyArrayMethods,
-    PyReadonlyArray2, PyUntypedArray, PyUntypedArrayMethods, ToPyArray,
+    PyReadonlyArray2, PyUntypedArray, PyUntypedArrayMethods,
 };
 use pyo3::prelude::*;
 use pyo3::sync::PyOnceLock;
 
 use crate::errors::{ErrorKind, new_err};
 
-/// The longest vector kept on the stack by [`Vector`] and [`OutVector`] (arms, legs and small
-/// floating-base robots); longer ones live on the heap.
-pub const INLINE: usize = 16;
-
-/// n float64 values, on the stack up to [`INLINE`] entries.
-#[derive(Clone, Debug)]
-enum Values {
-    Inline([f64; INLINE], usize),
-    Heap(Vec<f64>),
-}
-
-impl Values {
-    fn zeros(n: usize) -> Self {
-        if n <= INLINE {
-            Self::Inline([0.0; INLINE], n)
-        } else {
-            Self::Heap(vec![0.0; n])
-        }
-    }
-
-    fn as_slice(&self) -> &[f64] {
-        match self {
-            Self::Inline(buffer, n) => &buffer[..*n],
-            Self::Heap(values) => values,
-        }
-    }
-
-    fn as_mut_slice(&mut self) -> &mut [f64] {
-        match self {
-            Self::Inline(buffer, n) => &mut buffer[..*n],
-            Self::Heap(values) => values,
-        }
-    }
-}
-
 /// A length-n float64 vector read from Python.
 ///
-/// The entries are always copied into a Rust buffer: for the short vectors of single calls a
-/// copy costs less than registering a numpy borrow (≈ 55 ns per argument at n = 9, see
-/// `bench/pinocchio_anchor.py`), and up to [`INLINE`] entries the buffer is on the stack.
-/// Batches are borrowed instead.
+/// The entries are always copied into a Rust buffer: for the short vectors of single calls
+/// (q, q̇ of length 9) a 72-byte copy costs less than registering a numpy borrow (measured
+/// ≈ 55 ns per argument less, see `bench/pinocchio_anchor.py`). Batches are borrowed instead.
 pub struct Vector<'py> {
-    values: Values,
+    values: Vec<f64>,
     source: Option<Bound<'py, PyArray1<f64>>>,
 }
 
@@ -76,16 +37,13 @@ impl<'py> Vector<'py> {
     /// The entries, in order.
     #[must_use]
     pub fn as_slice(&self) -> &[f64] {
-        self.values.as_slice()
+        &self.values
     }
 
     /// The entries, by value.
     #[must_use]
     pub fn into_vec(self) -> Vec<f64> {
-        match self.values {
-            Values::Heap(values) => values,
-            inline @ Values::Inline(..) => inline.as_slice().to_vec(),
-        }
+        self.values
     }
 
     /// The caller's array when it already was a C-contiguous float64 array of shape (n,)
@@ -93,49 +51,6 @@ impl<'py> Vector<'py> {
     #[must_use]
     pub fn source(&self) -> Option<&Bound<'py, PyArray1<f64>>> {
         self.source.as_ref()
-    }
-}
-
-/// A length-n output vector for a core call, on the stack up to [`INLINE`] entries; becomes a
-/// numpy array through [`vector_out`].
-pub struct OutVector(Values);
-
-impl OutVector {
-    /// n zeros.
-    #[must_use]
-    pub fn zeros(n: usize) -> Self {
-        Self(Values::zeros(n))
-    }
-
-    /// The entries.
-    #[must_use]
-    pub fn as_slice(&self) -> &[f64] {
-        self.0.as_slice()
-    }
-
-    /// The entries, to be written by the core.
-    pub fn as_mut_slice(&mut self) -> &mut [f64] {
-        self.0.as_mut_slice()
-    }
-}
-
-/// The entries of a float64 vector of any strides (`None` only if numpy reports fewer than
-/// its length, which it does not).
-fn copy_entries(array: &Bound<'_, PyArray1<f64>>, n: usize) -> Option<Values> {
-    if n <= INLINE {
-        let mut buffer = [0.0; INLINE];
-        for (i, v) in buffer[..n].iter_mut().enumerate() {
-            *v = array.get_owned(i)?;
-        }
-        return Some(Values::Inline(buffer, n));
-    }
-    // `to_vec` is a plain memcpy for contiguous data (no borrow registration).
-    match array.to_vec() {
-        Ok(values) => Some(Values::Heap(values)),
-        Err(_) => (0..n)
-            .map(|i| array.get_owned(i))
-            .collect::<Option<_>>()
-            .map(Values::Heap),
     }
 }
 
@@ -272,41 +187,41 @@ fn convert<'py>(
 
 /// Reads a length-`n` float64 vector named `name` from any array-like.
 ///
-/// Fast path: a float64 ndarray of shape (n,), copied entry by entry into a stack buffer (n ≤
-/// [`INLINE`]) or by memcpy. Otherwise the input is converted once (lists, float32, integers,
-/// byte-swapped arrays).
+/// Fast path: a C-contiguous float64 ndarray of shape (n,), copied by memcpy. Otherwise the
+/// input is converted once (lists, float32, integers, non-contiguous or byte-swapped arrays).
 ///
 /// # Errors
 /// `ShapeError` if the shape is not (n,); `TypeMismatchError` for non-numeric data.
 pub fn read_vector<'py>(name: &str, obj: &Bound<'py, PyAny>, n: usize) -> PyResult<Vector<'py>> {
-    let converted;
-    let (array, given) = match obj.cast::<PyArray1<f64>>() {
-        Ok(array) => {
-            if array.len() != n {
-                return Err(shape_error(
-                    obj.py(),
-                    name,
-                    &format!("({n},)"),
-                    array.shape(),
-                ));
-            }
-            (array, true)
+    if let Ok(array) = obj.cast::<PyArray1<f64>>() {
+        if array.len() != n {
+            return Err(shape_error(
+                obj.py(),
+                name,
+                &format!("({n},)"),
+                array.shape(),
+            ));
         }
-        Err(_) => {
-            let array = convert(name, obj, &format!("({n},)"), |shape| shape == [n])?;
-            converted = array.cast_into::<PyArray1<f64>>()?;
-            (&converted, false)
+        // `to_vec` is a plain memcpy for contiguous data (no borrow registration).
+        if let Ok(values) = array.to_vec() {
+            return Ok(Vector {
+                values,
+                source: Some(array.clone()),
+            });
         }
-    };
-    let values = copy_entries(array, n).ok_or_else(|| {
-        new_err(
-            obj.py(),
-            ErrorKind::Arc,
-            format!("{name}: numpy reported fewer than {n} entries"),
-        )
-    })?;
-    let source = (given && array.is_c_contiguous()).then(|| array.clone());
-    Ok(Vector { values, source })
+        let values = array.try_readonly()?.as_array().to_vec();
+        return Ok(Vector {
+            values,
+            source: None,
+        });
+    }
+    let array = convert(name, obj, &format!("({n},)"), |shape| shape == [n])?;
+    let array = array.cast_into::<PyArray1<f64>>()?;
+    let values = array.try_readonly()?.as_array().to_vec();
+    Ok(Vector {
+        values,
+        source: None,
+    })
 }
 
 /// Reads an (N, `n`) float64 batch named `name` (one state per row; N ≥ 0) from any array-like.
@@ -375,7 +290,7 @@ pub fn ensure_finite_rows(py: Python<'_>, name: &str, values: &[f64], n: usize) 
     }
 }
 
-/// A new 1-D float64 array holding a copy of `values` (no intermediate buffer).
+/// A new 1-D float64 array holding `values`.
 #[must_use]
 pub fn vector_out<'py>(py: Python<'py>, values: &[f64]) -> Bound<'py, PyArray1<f64>> {
     PyArray1::from_slice(py, values)
@@ -392,20 +307,21 @@ where
     C: nalgebra::Dim,
     S: nalgebra::RawStorage<f64, R, C>,
 {
-    Array2::from_shape_fn(matrix.shape(), |(i, j)| matrix[(i, j)]).to_pyarray(py)
+    Array2::from_shape_fn(matrix.shape(), |(i, j)| matrix[(i, j)]).into_pyarray(py)
 }
 
-/// The entries of `matrix` in row-major order (the layout of [`matrix_from_row_major`]).
+/// The entries of a column-major nalgebra matrix in row-major order (the layout of
+/// [`batch_vectors_out`] for a single matrix).
 #[must_use]
-pub fn row_major<R, C, S>(matrix: &nalgebra::Matrix<f64, R, C, S>) -> Vec<f64>
-where
-    R: nalgebra::Dim,
-    C: nalgebra::Dim,
-    S: nalgebra::RawStorage<f64, R, C>,
-{
-    let mut buffer = Vec::new();
-    push_row_major(&mut buffer, matrix);
-    buffer
+pub fn row_major(matrix: &nalgebra::DMatrix<f64>) -> Vec<f64> {
+    let (rows, cols) = matrix.shape();
+    let mut out = vec![0.0; rows * cols];
+    for (j, column) in matrix.as_slice().chunks_exact(rows.max(1)).enumerate() {
+        for (i, v) in column.iter().enumerate() {
+            out[i * cols + j] = *v;
+        }
+    }
+    out
 }
 
 /// Appends `matrix` to `buffer` in row-major order (the layout [`batch_matrices_out`] expects).
@@ -427,22 +343,6 @@ fn layout_error(py: Python<'_>, err: &numpy::ndarray::ShapeError) -> PyErr {
         ErrorKind::Arc,
         format!("internal output layout error: {err}"),
     )
-}
-
-/// A new C-order (rows × cols) float64 array holding a copy of the row-major `values` (one
-/// numpy allocation and a memcpy: no base object keeps a Rust buffer alive, which costs more
-/// than the copy for the matrices of single calls).
-///
-/// # Errors
-/// `ArcError` if `values` does not hold `rows · cols` entries (a bug in the calling binding).
-pub fn matrix_from_row_major<'py>(
-    py: Python<'py>,
-    (rows, cols): (usize, usize),
-    values: &[f64],
-) -> PyResult<Bound<'py, PyArray2<f64>>> {
-    ArrayView2::from_shape((rows, cols), values)
-        .map(|view| view.to_pyarray(py))
-        .map_err(|err| layout_error(py, &err))
 }
 
 /// A new C-order (rows × n) float64 array from a row-major buffer of `rows · n` values.

@@ -15,7 +15,7 @@ use pyo3::prelude::*;
 use pyo3::sync::MutexExt;
 use std::sync::{Mutex, MutexGuard, PoisonError};
 
-use crate::conv::{self, Batch, OutVector, Vector};
+use crate::conv::{self, Batch, Vector};
 use crate::errors::{ErrorKind, OrRaise, new_err};
 
 /// A matrix and a vector returned together: (R, p) of a frame or (Y, f0) of the regressor.
@@ -92,8 +92,8 @@ pub struct PyRobot {
 /// batched calls work on a copy) and builds its outputs after unlocking; a call waiting for it
 /// detaches from the interpreter (`lock_py_attached`). Calls from several threads run one
 /// after the other and give the serial results. The regressor's outputs Y (n × p) and f0 (n)
-/// are sized once, when the selection is made; a call copies them out (Y row-major) before
-/// unlocking and into the new numpy arrays after.
+/// are sized once, when the selection is made; a call copies them out (Y row-major, the
+/// buffer the returned array takes over) before unlocking.
 #[derive(Clone)]
 struct RobotScratch {
     regressor: SelectedRegressor,
@@ -141,7 +141,7 @@ impl PyRobot {
         })
     }
 
-    /// A finite length-n input (on the stack for small robots).
+    /// A finite length-n input.
     fn read<'py>(
         &self,
         py: Python<'_>,
@@ -365,15 +365,15 @@ impl PyRobot {
         q: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let q = self.read(py, "q", q)?;
-        let mut g = OutVector::zeros(self.robot.ndof());
+        let mut g = vec![0.0; self.robot.ndof()];
         let done = gravity_into(
             self.robot.model(),
             &mut self.scratch(py).ws,
             q.as_slice(),
-            g.as_mut_slice(),
+            &mut g,
         );
         done.or_raise(py)?;
-        Ok(conv::vector_out(py, g.as_slice()))
+        Ok(conv::vector_out(py, &g))
     }
 
     /// τ = M q̈ + C q̇ + G (RNEA), shape (n,).
@@ -386,17 +386,17 @@ impl PyRobot {
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let (q, qd) = (self.read(py, "q", q)?, self.read(py, "qd", qd)?);
         let qdd = self.read(py, "qdd", qdd)?;
-        let mut tau = OutVector::zeros(self.robot.ndof());
+        let mut tau = vec![0.0; self.robot.ndof()];
         let done = rnea_into(
             self.robot.model(),
             &mut self.scratch(py).ws,
             q.as_slice(),
             qd.as_slice(),
             qdd.as_slice(),
-            tau.as_mut_slice(),
+            &mut tau,
         );
         done.or_raise(py)?;
-        Ok(conv::vector_out(py, tau.as_slice()))
+        Ok(conv::vector_out(py, &tau))
     }
 
     /// q̈ = M⁻¹(τ − C q̇ − G), shape (n,).
@@ -411,17 +411,17 @@ impl PyRobot {
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let (q, qd) = (self.read(py, "q", q)?, self.read(py, "qd", qd)?);
         let tau = self.read(py, "tau", tau)?;
-        let mut qdd = OutVector::zeros(self.robot.ndof());
+        let mut qdd = vec![0.0; self.robot.ndof()];
         let done = forward_dynamics_into(
             self.robot.model(),
             &mut self.scratch(py).ws,
             q.as_slice(),
             qd.as_slice(),
             tau.as_slice(),
-            qdd.as_mut_slice(),
+            &mut qdd,
         );
         done.or_raise(py)?;
-        Ok(conv::vector_out(py, qdd.as_slice()))
+        Ok(conv::vector_out(py, &qdd))
     }
 
     /// The frame's orientation R (3, 3; frame axes as columns, world coordinates) and origin
@@ -492,8 +492,7 @@ impl PyRobot {
         let (q, qd) = (self.read(py, "q", q)?, self.read(py, "qd", qd)?);
         let (qdr, qddr) = (self.read(py, "qdr", qdr)?, self.read(py, "qddr", qddr)?);
         let n = self.robot.ndof();
-        let mut f0 = OutVector::zeros(n);
-        let y = {
+        let outputs = {
             let mut guard = self.scratch(py);
             let st = &mut *guard;
             let done = st.regressor.regressor_into(
@@ -506,16 +505,13 @@ impl PyRobot {
                 &mut st.y,
                 &mut st.f0,
             );
-            done.map(|()| {
-                f0.as_mut_slice().copy_from_slice(st.f0.as_slice());
-                conv::row_major(&st.y)
-            })
+            done.map(|()| (conv::row_major(&st.y), st.f0.as_slice().to_vec()))
         };
-        let y = y.or_raise(py)?;
+        let (y, f0) = outputs.or_raise(py)?;
         let p = self.selection.names.len();
         Ok((
-            conv::matrix_from_row_major(py, (n, p), &y)?,
-            conv::vector_out(py, f0.as_slice()),
+            conv::batch_vectors_out(py, n, p, y)?,
+            conv::vector_out(py, &f0),
         ))
     }
 
