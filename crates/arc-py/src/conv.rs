@@ -310,20 +310,6 @@ where
     Array2::from_shape_fn(matrix.shape(), |(i, j)| matrix[(i, j)]).into_pyarray(py)
 }
 
-/// The entries of a column-major nalgebra matrix in row-major order (the layout of
-/// [`batch_vectors_out`] for a single matrix).
-#[must_use]
-pub fn row_major(matrix: &nalgebra::DMatrix<f64>) -> Vec<f64> {
-    let (rows, cols) = matrix.shape();
-    let mut out = vec![0.0; rows * cols];
-    for (j, column) in matrix.as_slice().chunks_exact(rows.max(1)).enumerate() {
-        for (i, v) in column.iter().enumerate() {
-            out[i * cols + j] = *v;
-        }
-    }
-    out
-}
-
 /// Appends `matrix` to `buffer` in row-major order (the layout [`batch_matrices_out`] expects).
 pub fn push_row_major<R, C, S>(buffer: &mut Vec<f64>, matrix: &nalgebra::Matrix<f64, R, C, S>)
 where

@@ -15,7 +15,7 @@ use pyo3::prelude::*;
 use pyo3::sync::MutexExt;
 use std::sync::{Mutex, MutexGuard, PoisonError};
 
-use crate::conv::{self, Batch, Vector};
+use crate::conv::{self, Batch};
 use crate::errors::{ErrorKind, OrRaise, new_err};
 
 /// A matrix and a vector returned together: (R, p) of a frame or (Y, f0) of the regressor.
@@ -91,15 +91,11 @@ pub struct PyRobot {
 /// Python code runs while it is held, and it is never held across a release of the GIL: the
 /// batched calls work on a copy) and builds its outputs after unlocking; a call waiting for it
 /// detaches from the interpreter (`lock_py_attached`). Calls from several threads run one
-/// after the other and give the serial results. The regressor's outputs Y (n × p) and f0 (n)
-/// are sized once, when the selection is made; a call copies them out (Y row-major, the
-/// buffer the returned array takes over) before unlocking.
+/// after the other and give the serial results.
 #[derive(Clone)]
 struct RobotScratch {
     regressor: SelectedRegressor,
     ws: Workspace,
-    y: DMatrix<f64>,
-    f0: DVector<f64>,
 }
 
 impl PyRobot {
@@ -121,18 +117,24 @@ impl PyRobot {
         self.scratch(py).clone()
     }
 
+    /// A zero Y (n × p) and f0 (n) of [`Self::regressor`], sized for the selection.
+    fn regressor_buffers(&self) -> (DMatrix<f64>, DVector<f64>) {
+        let n = self.robot.ndof();
+        (
+            DMatrix::zeros(n, self.selection.names.len()),
+            DVector::zeros(n),
+        )
+    }
+
     fn with_selection(
         py: Python<'_>,
         robot: Robot,
         choices: &[UncertainParameter],
     ) -> PyResult<Self> {
         let selection = robot.select_parameters(choices).or_raise(py)?;
-        let n = robot.ndof();
         let scratch = RobotScratch {
             regressor: SelectedRegressor::new(robot.model(), &selection),
             ws: Workspace::new(robot.model()),
-            y: DMatrix::zeros(n, selection.names.len()),
-            f0: DVector::zeros(n),
         };
         Ok(Self {
             scratch: Mutex::new(scratch),
@@ -141,16 +143,10 @@ impl PyRobot {
         })
     }
 
-    /// A finite length-n input.
-    fn read<'py>(
-        &self,
-        py: Python<'_>,
-        name: &str,
-        obj: &Bound<'py, PyAny>,
-    ) -> PyResult<Vector<'py>> {
+    fn read(&self, py: Python<'_>, name: &str, obj: &Bound<'_, PyAny>) -> PyResult<Vec<f64>> {
         let v = conv::read_vector(name, obj, self.robot.ndof())?;
         conv::ensure_finite(py, name, v.as_slice())?;
-        Ok(v)
+        Ok(v.into_vec())
     }
 
     fn read_rows<'py>(
@@ -327,12 +323,7 @@ impl PyRobot {
         let q = self.read(py, "q", q)?;
         let n = self.robot.ndof();
         let mut m = DMatrix::zeros(n, n);
-        let done = mass_matrix_into(
-            self.robot.model(),
-            &mut self.scratch(py).ws,
-            q.as_slice(),
-            &mut m,
-        );
+        let done = mass_matrix_into(self.robot.model(), &mut self.scratch(py).ws, &q, &mut m);
         done.or_raise(py)?;
         Ok(conv::matrix_out(py, &m))
     }
@@ -350,8 +341,8 @@ impl PyRobot {
         let done = coriolis_matrix_into(
             self.robot.model(),
             &mut self.scratch(py).ws,
-            q.as_slice(),
-            qd.as_slice(),
+            &q,
+            &qd,
             &mut c,
         );
         done.or_raise(py)?;
@@ -365,13 +356,8 @@ impl PyRobot {
         q: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let q = self.read(py, "q", q)?;
-        let mut g = vec![0.0; self.robot.ndof()];
-        let done = gravity_into(
-            self.robot.model(),
-            &mut self.scratch(py).ws,
-            q.as_slice(),
-            &mut g,
-        );
+        let mut g = vec![0.0; q.len()];
+        let done = gravity_into(self.robot.model(), &mut self.scratch(py).ws, &q, &mut g);
         done.or_raise(py)?;
         Ok(conv::vector_out(py, &g))
     }
@@ -386,13 +372,13 @@ impl PyRobot {
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let (q, qd) = (self.read(py, "q", q)?, self.read(py, "qd", qd)?);
         let qdd = self.read(py, "qdd", qdd)?;
-        let mut tau = vec![0.0; self.robot.ndof()];
+        let mut tau = vec![0.0; q.len()];
         let done = rnea_into(
             self.robot.model(),
             &mut self.scratch(py).ws,
-            q.as_slice(),
-            qd.as_slice(),
-            qdd.as_slice(),
+            &q,
+            &qd,
+            &qdd,
             &mut tau,
         );
         done.or_raise(py)?;
@@ -411,13 +397,13 @@ impl PyRobot {
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let (q, qd) = (self.read(py, "q", q)?, self.read(py, "qd", qd)?);
         let tau = self.read(py, "tau", tau)?;
-        let mut qdd = vec![0.0; self.robot.ndof()];
+        let mut qdd = vec![0.0; q.len()];
         let done = forward_dynamics_into(
             self.robot.model(),
             &mut self.scratch(py).ws,
-            q.as_slice(),
-            qd.as_slice(),
-            tau.as_slice(),
+            &q,
+            &qd,
+            &tau,
             &mut qdd,
         );
         done.or_raise(py)?;
@@ -437,7 +423,7 @@ impl PyRobot {
         let q = self.read(py, "q", q)?;
         let placement = self
             .robot
-            .frame_placement(&mut self.scratch(py).ws, q.as_slice(), frame);
+            .frame_placement(&mut self.scratch(py).ws, &q, frame);
         let (r, p) = placement.or_raise(py)?;
         Ok((conv::matrix_out(py, &r), conv::vector_out(py, p.as_slice())))
     }
@@ -454,7 +440,7 @@ impl PyRobot {
         let q = self.read(py, "q", q)?;
         let placement = self
             .robot
-            .frame_placement(&mut self.scratch(py).ws, q.as_slice(), frame);
+            .frame_placement(&mut self.scratch(py).ws, &q, frame);
         let (_, p) = placement.or_raise(py)?;
         Ok(conv::vector_out(py, p.as_slice()))
     }
@@ -472,9 +458,9 @@ impl PyRobot {
     ) -> PyResult<Bound<'py, PyArray2<f64>>> {
         let q = self.read(py, "q", q)?;
         let mut jac = DMatrix::zeros(6, self.robot.ndof());
-        let done =
-            self.robot
-                .frame_jacobian_into(&mut self.scratch(py).ws, q.as_slice(), frame, &mut jac);
+        let done = self
+            .robot
+            .frame_jacobian_into(&mut self.scratch(py).ws, &q, frame, &mut jac);
         done.or_raise(py)?;
         Ok(conv::matrix_out(py, &jac))
     }
@@ -491,27 +477,25 @@ impl PyRobot {
     ) -> PyResult<MatrixAndVector<'py>> {
         let (q, qd) = (self.read(py, "q", q)?, self.read(py, "qd", qd)?);
         let (qdr, qddr) = (self.read(py, "qdr", qdr)?, self.read(py, "qddr", qddr)?);
-        let n = self.robot.ndof();
-        let outputs = {
+        let (mut y, mut f0) = self.regressor_buffers();
+        let done = {
             let mut guard = self.scratch(py);
             let st = &mut *guard;
-            let done = st.regressor.regressor_into(
+            st.regressor.regressor_into(
                 self.robot.model(),
                 &mut st.ws,
-                q.as_slice(),
-                qd.as_slice(),
-                qdr.as_slice(),
-                qddr.as_slice(),
-                &mut st.y,
-                &mut st.f0,
-            );
-            done.map(|()| (conv::row_major(&st.y), st.f0.as_slice().to_vec()))
+                &q,
+                &qd,
+                &qdr,
+                &qddr,
+                &mut y,
+                &mut f0,
+            )
         };
-        let (y, f0) = outputs.or_raise(py)?;
-        let p = self.selection.names.len();
+        done.or_raise(py)?;
         Ok((
-            conv::batch_vectors_out(py, n, p, y)?,
-            conv::vector_out(py, &f0),
+            conv::matrix_out(py, &y),
+            conv::vector_out(py, f0.as_slice()),
         ))
     }
 
