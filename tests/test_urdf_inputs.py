@@ -1,11 +1,10 @@
 """The single-state calls of ``arcbiped.Robot`` read every input layout the same way.
 
 A C-contiguous float64 vector is copied by memcpy, a strided one through a numpy view, anything
-else is converted first (crates/arc-py/src/conv.rs); the regressor's outputs come out of
-buffers sized once per robot. Each layout must give exactly what the batched form gives for the
-same state (its rows are read by another path, a borrowed (N, n) array), for a short and a long
-chain; outputs are fresh arrays; bad shapes and non-finite entries are errors naming the
-argument.
+else is converted first (crates/arc-py/src/conv.rs). Each layout must give exactly what the
+batched form gives for the same state (its rows are read by another path, a borrowed (N, n)
+array), for a short and a long chain; outputs are fresh arrays; bad shapes and non-finite
+entries are errors naming the argument.
 """
 
 from __future__ import annotations
