@@ -1,9 +1,10 @@
 //! The forward-difference Jacobian (used by RADAU5) of the paper's ARC closed loop (plant +
 //! controller state + parameter estimate), checked against an independent central difference
-//! at random states near the reference, and exactly on its kinematic rows (q̇ = q̇).
+//! at random states near the reference, and exactly on its kinematic rows (q̇ = q̇); the
+//! refresh of its fast columns alone (RADAU5 between full Jacobians).
 
 use arc_core::control::controller::Controller;
-use biped_dyn::integrator::{OdeSystem, fd_jacobian};
+use biped_dyn::integrator::{FdJacobian, OdeSystem, Stats, fd_jacobian};
 use biped_dyn::simulation::{ClosedLoop, ControllerCase, Setup};
 use biped_dyn::{NDOF, mode_of};
 use nalgebra::DMatrix;
@@ -27,6 +28,70 @@ fn central_jacobian<S: OdeSystem>(sys: &mut S, t: f64, x: &[f64]) -> DMatrix<f64
         }
     }
     jac
+}
+
+/// A random state near the paper's reference at a random time of the step (t, x).
+fn random_state(rng: &mut ChaCha8Rng, gait: &biped_dyn::gait::Gait, x0: &[f64]) -> (f64, Vec<f64>) {
+    let (mut q_d, mut qd_d, mut qdd_d) = ([0.0; NDOF], [0.0; NDOF], [0.0; NDOF]);
+    let t = gait.planned_step_start() + rng.random_range(0.2..0.8) * gait.period();
+    gait.sample(t, &mut q_d, &mut qd_d, &mut qdd_d)
+        .expect("reference");
+    let mut x = x0.to_vec();
+    for i in 0..NDOF {
+        x[i] = q_d[i] + rng.random_range(-0.05..0.05);
+        x[NDOF + i] = qd_d[i] + rng.random_range(-0.2..0.2);
+    }
+    for v in &mut x[2 * NDOF..] {
+        *v += rng.random_range(-0.1..0.1);
+    }
+    (t, x)
+}
+
+#[test]
+fn refreshing_the_fast_columns_updates_exactly_those() {
+    let setup = Setup::paper(ControllerCase::Arc);
+    let mut plant = setup.build_plant().expect("plant");
+    let mut controller = setup.build_controller().expect("controller");
+    let gait = setup.build_gait().expect("gait");
+    controller.set_mode(mode_of(gait.side())).expect("mode");
+    let m = controller.state_len();
+    let mut x0 = vec![0.0; 2 * NDOF + m];
+    controller.initial_state(&mut x0[2 * NDOF..]);
+    let mut cl = ClosedLoop::new(&mut plant, controller.as_mut(), &gait);
+    let n = cl.dim();
+    let fast = cl.fast_jacobian_columns();
+    assert_eq!(fast, NDOF..2 * NDOF, "the q̇ columns");
+    let mut rng = ChaCha8Rng::seed_from_u64(7);
+    let mut fd = FdJacobian::new(n);
+    let mut stats = Stats::default();
+    for _ in 0..4 {
+        let (t1, x1) = random_state(&mut rng, &gait, &x0);
+        let (t2, x2) = random_state(&mut rng, &gait, &x0);
+        let old = fd_jacobian(&mut cl, t1, &x1).expect("jacobian at x1");
+        let full = fd_jacobian(&mut cl, t2, &x2).expect("jacobian at x2");
+        let mut f2 = vec![0.0; n];
+        cl.rhs(t2, &x2, &mut f2).expect("rhs");
+        let mut jac = old.clone();
+        let evals = stats.rhs_evals;
+        fd.compute_columns(&mut cl, t2, &x2, &f2, fast.clone(), &mut jac, &mut stats)
+            .expect("fast columns");
+        assert_eq!(stats.rhs_evals - evals, fast.len() as u64);
+        for j in 0..n {
+            let expected = if fast.contains(&j) { &full } else { &old };
+            assert_eq!(jac.column(j), expected.column(j), "column {j}");
+        }
+        // the refreshed columns did change: the robust term's slope moved with ξ
+        let change = (full.columns(NDOF, NDOF) - old.columns(NDOF, NDOF)).amax();
+        assert!(change > 1e2, "q̇ columns changed by only {change:e}");
+    }
+    // a column range past n is refused
+    let mut jac = DMatrix::zeros(n, n);
+    let (t, x) = random_state(&mut rng, &gait, &x0);
+    let f = vec![0.0; n];
+    assert!(
+        fd.compute_columns(&mut cl, t, &x, &f, 0..n + 1, &mut jac, &mut stats)
+            .is_err()
+    );
 }
 
 #[test]

@@ -433,3 +433,64 @@ fn invalid_options_are_config_errors() {
         assert!(r.is_err());
     }
 }
+
+/// Van der Pol with μ = 1000 (stiff): y₁′ = y₂, y₂′ = μ((1 − y₁²) y₂ − y₁), optionally declaring
+/// the y₂ column of the Jacobian (∂f₂/∂y₂ = μ(1 − y₁²), the one that changes sign along the
+/// solution) as its fast column.
+struct VanDerPol {
+    fast_y2: bool,
+}
+
+impl OdeSystem for VanDerPol {
+    type Error = std::convert::Infallible;
+    fn dim(&self) -> usize {
+        2
+    }
+    fn rhs(&mut self, _t: f64, x: &[f64], dx: &mut [f64]) -> Result<(), Self::Error> {
+        dx[0] = x[1];
+        dx[1] = 1000.0 * ((1.0 - x[0] * x[0]) * x[1] - x[0]);
+        Ok(())
+    }
+    fn fast_jacobian_columns(&self) -> std::ops::Range<usize> {
+        if self.fast_y2 { 1..2 } else { 0..2 }
+    }
+}
+
+fn van_der_pol(fast_y2: bool, rtol: f64) -> (Vec<f64>, biped_dyn::integrator::Stats) {
+    let run = integrate_until(
+        &mut VanDerPol { fast_y2 },
+        0.0,
+        &[2.0, 0.0],
+        3.0,
+        &mut [],
+        &IntegrateOptions::new(Method::Radau5(Radau5Options::with_tol(rtol, rtol))),
+    )
+    .expect("valid");
+    let Outcome::Reached { x, .. } = run.outcome else {
+        panic!("not reached: {:?}", run.outcome)
+    };
+    (x, run.stats)
+}
+
+#[test]
+fn refreshing_only_the_fast_columns_gives_the_same_solution() {
+    // several relaxation jumps of y₁ between ±2: the global error there is a few rtol
+    let (reference, _) = van_der_pol(false, 1e-12);
+    let scale = reference.iter().fold(1.0_f64, |m, v| m.max(v.abs()));
+    for rtol in [1e-6, 1e-8] {
+        let (full, s_full) = van_der_pol(false, rtol);
+        let (fast, s_fast) = van_der_pol(true, rtol);
+        let e_full = max_err(&full, &reference) / scale;
+        let e_fast = max_err(&fast, &reference) / scale;
+        assert!(
+            e_full < 10.0 * rtol,
+            "rtol {rtol:e}, full refresh: error {e_full:e}"
+        );
+        assert!(
+            e_fast < 10.0 * rtol,
+            "rtol {rtol:e}, fast columns: error {e_fast:e}"
+        );
+        // the declaration changed the refreshes (a partial one costs 1 evaluation, a full one 2)
+        assert_ne!(s_fast.rhs_evals, s_full.rhs_evals);
+    }
+}

@@ -15,6 +15,8 @@
 //! parameter estimate, docs/model.md §4) is differentiated through its public right-hand side
 //! only, without depending on its internals.
 
+use std::ops::Range;
+
 use nalgebra::DMatrix;
 
 use super::ode::{OdeSystem, eval_rhs};
@@ -59,6 +61,34 @@ impl FdJacobian {
         stats: &mut Stats,
     ) -> Result<(), Failure<S::Error>> {
         let n = self.dim();
+        self.compute_columns(sys, t, x, f0, 0..n, jac, stats)
+    }
+
+    /// Overwrite only the columns `columns` of `jac` (n × n) with their forward differences
+    /// at (t, x), given `f0` = f(t, x); the other columns are left as they are. Counts one
+    /// rhs evaluation per column and one Jacobian evaluation in `stats`.
+    ///
+    /// # Errors
+    /// As [`FdJacobian::compute`]; a column range beyond n is a
+    /// [`Failure::DimensionMismatch`] (got = its end).
+    #[allow(clippy::too_many_arguments)]
+    pub fn compute_columns<S: OdeSystem>(
+        &mut self,
+        sys: &mut S,
+        t: f64,
+        x: &[f64],
+        f0: &[f64],
+        columns: Range<usize>,
+        jac: &mut DMatrix<f64>,
+        stats: &mut Stats,
+    ) -> Result<(), Failure<S::Error>> {
+        let n = self.dim();
+        if columns.end > n {
+            return Err(Failure::DimensionMismatch {
+                expected: n,
+                got: columns.end,
+            });
+        }
         let mismatch = [sys.dim(), x.len(), f0.len(), jac.nrows(), jac.ncols()]
             .into_iter()
             .find(|&m| m != n);
@@ -67,7 +97,7 @@ impl FdJacobian {
         }
         stats.jac_evals += 1;
         self.x_pert.copy_from_slice(x);
-        for j in 0..n {
+        for j in columns {
             let xj = x[j];
             let delta = (f64::EPSILON * xj.abs().max(1e-5)).sqrt();
             self.x_pert[j] = xj + delta;

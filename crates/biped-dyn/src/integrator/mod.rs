@@ -7,7 +7,8 @@
 //! - [`radau5`]: Radau IIA of order 5 for stiff systems (simplified Newton with a reused
 //!   finite-difference Jacobian, predictive step-size control, the collocation polynomial as
 //!   dense output) ([`Radau5`]); [`jacobian`]: the forward-difference Jacobian
-//!   ([`FdJacobian`]).
+//!   ([`FdJacobian`]), whole or only the system's fast columns; [`dense_lu`]: the LU
+//!   factorisation of its iteration matrices in preallocated storage.
 //! - [`event`]: guards g(t, x) with direction and arming rules, located by Brent's method on
 //!   the interpolant ([`Event`], [`brent`]).
 //! - [`integrate_until`] / [`integrate_until_observed`]: the driver. It integrates from
@@ -33,6 +34,7 @@
 //! does not allocate (except in the user's observer). The outcome's state vector is
 //! allocated once at return.
 
+pub mod dense_lu;
 pub mod dopri5;
 pub mod event;
 pub mod jacobian;
@@ -60,7 +62,8 @@ pub struct Stats {
     pub rhs_evals: u64,
     /// Evaluations of event functions.
     pub event_evals: u64,
-    /// Jacobian evaluations (Radau5; each costs n rhs evaluations, counted in `rhs_evals`).
+    /// Jacobian evaluations (Radau5): full ones (n rhs evaluations each) and refreshes of the
+    /// system's fast columns (one evaluation per column), all counted in `rhs_evals`.
     pub jac_evals: u64,
     /// Factorisations of the iteration matrices (Radau5: one real and one complex n×n LU
     /// each).

@@ -1,6 +1,7 @@
 //! The ODE system interface ẋ = f(t, x) used by every integrator in this module.
 
 use std::convert::Infallible;
+use std::ops::Range;
 
 use super::{Failure, Stats};
 
@@ -23,6 +24,14 @@ pub trait OdeSystem {
     /// # Errors
     /// A model failure at (t, x).
     fn rhs(&mut self, t: f64, x: &[f64], dx: &mut [f64]) -> Result<(), Self::Error>;
+
+    /// The columns of the Jacobian ∂f/∂x (a range of state components) through which it
+    /// changes fast along a solution: a stiff integrator may refresh these columns alone
+    /// between full Jacobians (RADAU5 does, falling back to a full Jacobian when its Newton
+    /// iteration fails). Default: every column (no such structure).
+    fn fast_jacobian_columns(&self) -> Range<usize> {
+        0..self.dim()
+    }
 }
 
 impl<S: OdeSystem + ?Sized> OdeSystem for &mut S {
@@ -33,6 +42,9 @@ impl<S: OdeSystem + ?Sized> OdeSystem for &mut S {
     fn rhs(&mut self, t: f64, x: &[f64], dx: &mut [f64]) -> Result<(), Self::Error> {
         (**self).rhs(t, x, dx)
     }
+    fn fast_jacobian_columns(&self) -> Range<usize> {
+        (**self).fast_jacobian_columns()
+    }
 }
 
 impl<S: OdeSystem + ?Sized> OdeSystem for Box<S> {
@@ -42,6 +54,9 @@ impl<S: OdeSystem + ?Sized> OdeSystem for Box<S> {
     }
     fn rhs(&mut self, t: f64, x: &[f64], dx: &mut [f64]) -> Result<(), Self::Error> {
         (**self).rhs(t, x, dx)
+    }
+    fn fast_jacobian_columns(&self) -> Range<usize> {
+        (**self).fast_jacobian_columns()
     }
 }
 

@@ -15,9 +15,15 @@
 //! by the simplified Newton iteration with the Jacobian J at some earlier point:
 //!   (γ/h · I − J) Δw₁ = …,   ((α + iβ)/h · I − J) (Δw₂ + iΔw₃) = …   (W = (T⁻¹ ⊗ I) Z).
 //! The Jacobian comes from [`FdJacobian`] (n evaluations) and is kept while the iteration
-//! contracts fast (θ ≤ `jacobian_reuse_theta`); the two LU factorisations (nalgebra, partial
-//! pivoting) are redone whenever h changes, except that a step-size change by a factor in
-//! [1, 1.2] with a reusable Jacobian is not taken, so that nothing is refactorised.
+//! contracts fast (θ ≤ `jacobian_reuse_theta`). When it is not, only the system's fast
+//! columns ([`OdeSystem::fast_jacobian_columns`], e.g. 9 of the closed loop's 31) are
+//! evaluated anew at the next step start; the whole Jacobian is evaluated at the start and
+//! when the Newton iteration fails with a Jacobian that is not entirely current (first
+//! the fast columns, then everything: simplified Newton converges to the same stages with
+//! any Jacobian that lets it converge, so this changes only its speed). The two LU
+//! factorisations (partial pivoting, [`ShiftedLu`]) are redone whenever h changes, except
+//! that a step-size change by a factor in [1, 1.2] with a reusable Jacobian is not taken,
+//! so that nothing is refactorised.
 //!
 //! - Error norm: err = ‖(γ/h · I − J)⁻¹ (f(t, y) + (e₁z₁ + e₂z₂ + e₃z₃)/h)‖ (RMS, scaled by
 //!   scᵢ = atolᵢ′ + rtol′ |yᵢ|), accepted when err < 1. As in `radau5.f` the user's tolerances
@@ -30,16 +36,17 @@
 //!   [`Failure::StepSizeUnderflow`] — this is how a diverging Newton iteration or a singular
 //!   iteration matrix that persists under step reduction is reported.
 //!
-//! Storage: vectors and the n×n Jacobian are allocated once in [`Radau5::new`]; each LU
-//! factorisation allocates one real and one complex n×n matrix (nalgebra's LU owns its
-//! matrix), otherwise the step does not allocate.
+//! Storage: vectors, the n×n Jacobian and the storage of both factorisations are allocated
+//! once in [`Radau5::new`]; the step does not allocate.
 
 #![allow(
     clippy::excessive_precision,
     reason = "the transformation matrices are radau5.f's 20-digit constants, as printed there"
 )]
 
-use nalgebra::{Complex, DMatrix, DVectorViewMut, LU, dimension::Dyn};
+use nalgebra::{Complex, DMatrix};
+
+use super::dense_lu::ShiftedLu;
 
 use super::dopri5::Atol;
 use super::jacobian::FdJacobian;
@@ -86,7 +93,7 @@ fn eigenvalues() -> (f64, f64, f64) {
 }
 
 /// Settings of [`Radau5`]. `Default` gives rtol = 1e-8, atol = 1e-10 and the constants of
-/// `radau5.f`, except the two Newton settings tuned on the closed loop (see below).
+/// `radau5.f`, except the three Newton settings tuned on the closed loop (see below).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Radau5Options {
     /// Relative tolerance (in [1e-14, 1)).
@@ -116,8 +123,12 @@ pub struct Radau5Options {
     /// Use the predictive (Gustafsson) step-size controller (default true), else the classic
     /// one.
     pub predictive: bool,
-    /// Stopping tolerance of the Newton iteration on the scaled increment, in (0, 1);
-    /// `None` = radau5.f's max(10 ε / rtol′, min(0.03, √rtol′)).
+    /// Stopping tolerance of the Newton iteration on the scaled increment, in (0, 1): the
+    /// iteration stops when its estimated remaining error is below this fraction of the local
+    /// error tolerance. Default `Some(0.03)` (3 %), the largest value radau5.f uses (its
+    /// default max(10 ε / rtol′, min(0.03, √rtol′)), 6.8e-4 at rtol 1e-8, is what `None`
+    /// gives): on the ARC closed loop it saves a third of the Newton iterations with the same
+    /// accuracy against the tight reference (docs/work-precision.md).
     pub newton_tol: Option<f64>,
 }
 
@@ -135,7 +146,7 @@ impl Default for Radau5Options {
             max_newton: 10,
             jacobian_reuse_theta: 0.1,
             predictive: true,
-            newton_tol: None,
+            newton_tol: Some(0.03),
         }
     }
 }
@@ -194,23 +205,35 @@ impl Radau5Options {
     }
 }
 
+/// How much of the Jacobian is evaluated at the current point, or wanted there.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+enum Freshness {
+    /// Nothing (the Jacobian is from an earlier point, or not wanted anew).
+    Stale,
+    /// The system's fast columns.
+    Fast,
+    /// Every column.
+    Full,
+}
+
+impl Freshness {
+    /// What to evaluate after a Newton failure with this much evaluated at the point: the
+    /// next level (nothing more once the whole Jacobian is current).
+    fn next(self) -> Self {
+        match self {
+            Self::Stale => Self::Fast,
+            Self::Fast => Self::Full,
+            Self::Full => Self::Stale,
+        }
+    }
+}
+
 /// How a Newton iteration ended.
 enum Newton {
     /// Converged after this many iterations.
     Converged(u32),
     /// Too slow or diverging: retry with h · factor.
     Retry(f64),
-}
-
-/// The factorised iteration matrices for one step size.
-#[derive(Debug, Clone)]
-struct Factors {
-    /// h they were built for.
-    h: f64,
-    /// γ/h · I − J.
-    real: LU<f64, Dyn, Dyn>,
-    /// (α + iβ)/h · I − J.
-    complex: LU<Complex<f64>, Dyn, Dyn>,
 }
 
 /// The Radau IIA(5) integrator: state, Jacobian, factorisations, Newton memory, statistics.
@@ -245,18 +268,28 @@ pub struct Radau5 {
     /// Proposed next step.
     h: f64,
     jac: DMatrix<f64>,
-    /// The Jacobian was evaluated at the current (t, y).
-    jac_current: bool,
-    /// A new Jacobian is wanted before the next attempt.
-    jac_needed: bool,
+    /// How much of the Jacobian was evaluated at the current (t, y).
+    jac_fresh: Freshness,
+    /// How much of it the next attempt wants evaluated at (t, y).
+    jac_wanted: Freshness,
     fd: FdJacobian,
-    factors: Option<Factors>,
+    /// A full Jacobian was evaluated since `init` (the fast columns alone can then refresh it).
+    has_full_jacobian: bool,
+    /// The step size the iteration matrices are factorised for (None: not usable).
+    factored_h: Option<f64>,
+    /// γ/h · I − J.
+    lu_real: ShiftedLu<f64>,
+    /// (α + iβ)/h · I − J.
+    lu_complex: ShiftedLu<Complex<f64>>,
     /// Stage increments z₁..z₃ and their transforms w₁..w₃ = T⁻¹ z.
     z: [Vec<f64>; 3],
     w: [Vec<f64>; 3],
     /// Scratch: a state and the complex right-hand side.
     tmp: Vec<f64>,
     ctmp: Vec<Complex<f64>>,
+    /// Scratch of the solves.
+    rscratch: Vec<f64>,
+    cscratch: Vec<Complex<f64>>,
     scal: Vec<f64>,
     faccon: f64,
     theta: f64,
@@ -305,14 +338,19 @@ impl Radau5 {
             cont: [v(), v(), v(), v()],
             h_last: 0.0,
             jac: DMatrix::zeros(n, n),
-            jac_current: false,
-            jac_needed: true,
+            jac_fresh: Freshness::Stale,
+            jac_wanted: Freshness::Full,
             fd: FdJacobian::new(n),
-            factors: None,
+            has_full_jacobian: false,
+            factored_h: None,
+            lu_real: ShiftedLu::new(n),
+            lu_complex: ShiftedLu::new(n),
             z: [v(), v(), v()],
             w: [v(), v(), v()],
             tmp: v(),
             ctmp: vec![Complex::new(0.0, 0.0); n],
+            rscratch: v(),
+            cscratch: vec![Complex::new(0.0, 0.0); n],
             scal: v(),
             faccon: 1.0,
             theta: 0.0,
@@ -415,9 +453,10 @@ impl Radau5 {
             .h_max
             .min(if span > 0.0 { span } else { f64::INFINITY });
         self.h = self.opts.h_init.min(h_max);
-        self.jac_current = false;
-        self.jac_needed = true;
-        self.factors = None;
+        self.jac_fresh = Freshness::Stale;
+        self.jac_wanted = Freshness::Full;
+        self.has_full_jacobian = false;
+        self.factored_h = None;
         self.faccon = 1.0;
         self.theta = 0.0;
         self.first = true;
@@ -427,29 +466,38 @@ impl Radau5 {
         Ok(())
     }
 
-    /// Factorise γ/h · I − J and (α + iβ)/h · I − J. Returns false if either is singular.
+    /// Evaluate the Jacobian at the current (t, y) as `jac_wanted` asks: every column, or
+    /// only the system's fast columns ([`OdeSystem::fast_jacobian_columns`]) when a full
+    /// Jacobian has been evaluated before. Invalidates the factorisations.
+    fn refresh_jacobian<S: OdeSystem>(&mut self, sys: &mut S) -> Result<(), Failure<S::Error>> {
+        let fast = sys.fast_jacobian_columns();
+        let (t, y, f) = (self.t, &self.y, &self.f_y);
+        let partial =
+            self.jac_wanted == Freshness::Fast && self.has_full_jacobian && fast.len() < self.n;
+        if partial {
+            self.fd
+                .compute_columns(sys, t, y, f, fast, &mut self.jac, &mut self.stats)?;
+            self.jac_fresh = Freshness::Fast;
+        } else {
+            self.fd
+                .compute(sys, t, y, f, &mut self.jac, &mut self.stats)?;
+            self.jac_fresh = Freshness::Full;
+            self.has_full_jacobian = true;
+        }
+        self.factored_h = None;
+        Ok(())
+    }
+
+    /// Factorise γ/h · I − J and (α + iβ)/h · I − J in place. Returns false if either is
+    /// singular.
     fn factorise(&mut self, h: f64) -> bool {
         self.stats.lu_decomps += 1;
-        let n = self.n;
         let (g, a, b) = (self.gamma / h, self.alpha / h, self.beta / h);
-        let real = DMatrix::from_fn(n, n, |i, j| {
-            if i == j {
-                g - self.jac[(i, j)]
-            } else {
-                -self.jac[(i, j)]
-            }
-        })
-        .lu();
-        let complex = DMatrix::from_fn(n, n, |i, j| {
-            if i == j {
-                Complex::new(a - self.jac[(i, j)], b)
-            } else {
-                Complex::new(-self.jac[(i, j)], 0.0)
-            }
-        })
-        .lu();
-        let ok = real.is_invertible() && complex.is_invertible();
-        self.factors = Some(Factors { h, real, complex });
+        let ok = self.lu_real.factor_shifted(&self.jac, g)
+            && self
+                .lu_complex
+                .factor_shifted(&self.jac, Complex::new(a, b));
+        self.factored_h = ok.then_some(h);
         ok
     }
 
@@ -586,27 +634,21 @@ impl Radau5 {
     /// Solve (γ/h · I − J) v = v in place for v = z[k].
     fn solve_real(&mut self, k: usize) {
         self.stats.linear_solves += 1;
-        if let Some(f) = &self.factors {
-            let n = self.n;
-            f.real
-                .solve_mut(&mut DVectorViewMut::from_slice(&mut self.z[k], n));
-        }
+        self.lu_real
+            .solve_in_place(&mut self.z[k], &mut self.rscratch);
     }
 
     /// Solve ((α + iβ)/h · I − J)(v₂ + i v₃) = v₂ + i v₃ in place for z[1], z[2].
     fn solve_complex(&mut self) {
         self.stats.linear_solves += 1;
-        if let Some(f) = &self.factors {
-            let n = self.n;
-            for i in 0..n {
-                self.ctmp[i] = Complex::new(self.z[1][i], self.z[2][i]);
-            }
-            f.complex
-                .solve_mut(&mut DVectorViewMut::from_slice(&mut self.ctmp, n));
-            for i in 0..n {
-                self.z[1][i] = self.ctmp[i].re;
-                self.z[2][i] = self.ctmp[i].im;
-            }
+        for i in 0..self.n {
+            self.ctmp[i] = Complex::new(self.z[1][i], self.z[2][i]);
+        }
+        self.lu_complex
+            .solve_in_place(&mut self.ctmp, &mut self.cscratch);
+        for i in 0..self.n {
+            self.z[1][i] = self.ctmp[i].re;
+            self.z[2][i] = self.ctmp[i].im;
         }
     }
 
@@ -629,9 +671,7 @@ impl Radau5 {
         }
         let norm = |this: &mut Self, est: &mut Vec<f64>| {
             this.stats.linear_solves += 1;
-            if let Some(f) = &this.factors {
-                f.real.solve_mut(&mut DVectorViewMut::from_slice(est, n));
-            }
+            this.lu_real.solve_in_place(est, &mut this.rscratch);
             let s: f64 = est
                 .iter()
                 .zip(&this.scal)
@@ -699,15 +739,10 @@ impl Radau5 {
             } else {
                 (self.h, false)
             };
-            if self.jac_needed {
-                let (t, y, f) = (self.t, &self.y, &self.f_y);
-                self.fd
-                    .compute(sys, t, y, f, &mut self.jac, &mut self.stats)?;
-                self.jac_current = true;
-                self.jac_needed = false;
-                self.factors = None;
+            if self.jac_wanted > self.jac_fresh {
+                self.refresh_jacobian(sys)?;
             }
-            if self.factors.as_ref().is_none_or(|f| f.h != h) && !self.factorise(h) {
+            if self.factored_h != Some(h) && !self.factorise(h) {
                 self.stats.rejected += 1;
                 self.last_rejected = true;
                 self.h = 0.5 * h;
@@ -720,7 +755,7 @@ impl Radau5 {
                     self.stats.rejected += 1;
                     self.last_rejected = true;
                     self.h = h * factor;
-                    self.jac_needed = !self.jac_current;
+                    self.jac_wanted = self.jac_fresh.next();
                     continue;
                 }
             };
@@ -750,7 +785,7 @@ impl Radau5 {
                 }
                 self.last_rejected = false;
                 self.first = false;
-                self.jac_current = false;
+                self.jac_fresh = Freshness::Stale;
                 let reusable = self.theta <= self.opts.jacobian_reuse_theta;
                 let qt = h_new / h;
                 let proposal = if reusable && (1.0..=1.2).contains(&qt) {
@@ -764,13 +799,17 @@ impl Radau5 {
                 } else {
                     proposal
                 };
-                self.jac_needed = !reusable;
+                self.jac_wanted = if reusable {
+                    Freshness::Stale
+                } else {
+                    Freshness::Fast
+                };
                 return Ok(());
             }
             self.stats.rejected += 1;
             self.last_rejected = true;
             self.h = if self.first { 0.1 * h } else { h_new };
-            self.jac_needed = !self.jac_current;
+            self.jac_wanted = self.jac_fresh.max(Freshness::Fast);
         }
     }
 
@@ -854,7 +893,7 @@ impl Radau5 {
         // keep the polynomial's time reference: it ended at t_end_old
         self.t_prev = t_end_old - h_last;
         self.h = h_last;
-        self.jac_current = false;
+        self.jac_fresh = Freshness::Stale;
         self.last_rejected = false;
         self.update_scale();
         while self.t < t_e {

@@ -350,4 +350,13 @@ impl OdeSystem for ClosedLoop<'_> {
         dxc.copy_from_slice(&self.state_dot);
         Ok(())
     }
+
+    /// The q̇ columns. The robust term's slope in ξ (eq. (12): K_s in the boundary layer, up
+    /// to h_s/‖ξ‖ outside it) changes fast with ‖ξ‖ and reaches q̈ through M(q)⁻¹ (rates
+    /// 1e5–1e6 s⁻¹); it enters every column through ∂ξ/∂x (ξ = ė + y_c, eq. (9)), but in the
+    /// q̇ columns undamped (∂ξ/∂q̇ = I), so that refreshing these 9 columns alone keeps the
+    /// Newton iteration of RADAU5 converging in most steps (docs/work-precision.md).
+    fn fast_jacobian_columns(&self) -> std::ops::Range<usize> {
+        NDOF..2 * NDOF
+    }
 }
