@@ -21,7 +21,7 @@
 //! when the Newton iteration fails with a Jacobian that is not entirely current (first
 //! the fast columns, then everything: simplified Newton converges to the same stages with
 //! any Jacobian that lets it converge, so this changes only its speed). The two LU
-//! factorisations (partial pivoting, [`ShiftedLu`]) are redone whenever h changes, except
+//! factorisations (partial pivoting, [`RealLu`], [`ComplexLu`]) are redone whenever h changes, except
 //! that a step-size change by a factor in [1, 1.2] with a reusable Jacobian is not taken,
 //! so that nothing is refactorised.
 //!
@@ -44,9 +44,9 @@
     reason = "the transformation matrices are radau5.f's 20-digit constants, as printed there"
 )]
 
-use nalgebra::{Complex, DMatrix};
+use nalgebra::DMatrix;
 
-use super::dense_lu::ShiftedLu;
+use super::dense_lu::{ComplexLu, RealLu};
 
 use super::dopri5::Atol;
 use super::jacobian::FdJacobian;
@@ -278,18 +278,14 @@ pub struct Radau5 {
     /// The step size the iteration matrices are factorised for (None: not usable).
     factored_h: Option<f64>,
     /// γ/h · I − J.
-    lu_real: ShiftedLu<f64>,
+    lu_real: RealLu,
     /// (α + iβ)/h · I − J.
-    lu_complex: ShiftedLu<Complex<f64>>,
+    lu_complex: ComplexLu,
     /// Stage increments z₁..z₃ and their transforms w₁..w₃ = T⁻¹ z.
     z: [Vec<f64>; 3],
     w: [Vec<f64>; 3],
-    /// Scratch: a state and the complex right-hand side.
+    /// Scratch: a state.
     tmp: Vec<f64>,
-    ctmp: Vec<Complex<f64>>,
-    /// Scratch of the solves.
-    rscratch: Vec<f64>,
-    cscratch: Vec<Complex<f64>>,
     scal: Vec<f64>,
     faccon: f64,
     theta: f64,
@@ -343,14 +339,11 @@ impl Radau5 {
             fd: FdJacobian::new(n),
             has_full_jacobian: false,
             factored_h: None,
-            lu_real: ShiftedLu::new(n),
-            lu_complex: ShiftedLu::new(n),
+            lu_real: RealLu::new(n),
+            lu_complex: ComplexLu::new(n),
             z: [v(), v(), v()],
             w: [v(), v(), v()],
             tmp: v(),
-            ctmp: vec![Complex::new(0.0, 0.0); n],
-            rscratch: v(),
-            cscratch: vec![Complex::new(0.0, 0.0); n],
             scal: v(),
             faccon: 1.0,
             theta: 0.0,
@@ -494,9 +487,7 @@ impl Radau5 {
         self.stats.lu_decomps += 1;
         let (g, a, b) = (self.gamma / h, self.alpha / h, self.beta / h);
         let ok = self.lu_real.factor_shifted(&self.jac, g)
-            && self
-                .lu_complex
-                .factor_shifted(&self.jac, Complex::new(a, b));
+            && self.lu_complex.factor_shifted(&self.jac, a, b);
         self.factored_h = ok.then_some(h);
         ok
     }
@@ -634,22 +625,14 @@ impl Radau5 {
     /// Solve (γ/h · I − J) v = v in place for v = z[k].
     fn solve_real(&mut self, k: usize) {
         self.stats.linear_solves += 1;
-        self.lu_real
-            .solve_in_place(&mut self.z[k], &mut self.rscratch);
+        self.lu_real.solve_in_place(&mut self.z[k]);
     }
 
     /// Solve ((α + iβ)/h · I − J)(v₂ + i v₃) = v₂ + i v₃ in place for z[1], z[2].
     fn solve_complex(&mut self) {
         self.stats.linear_solves += 1;
-        for i in 0..self.n {
-            self.ctmp[i] = Complex::new(self.z[1][i], self.z[2][i]);
-        }
-        self.lu_complex
-            .solve_in_place(&mut self.ctmp, &mut self.cscratch);
-        for i in 0..self.n {
-            self.z[1][i] = self.ctmp[i].re;
-            self.z[2][i] = self.ctmp[i].im;
-        }
+        let [_, z2, z3] = &mut self.z;
+        self.lu_complex.solve_in_place(z2, z3);
     }
 
     /// The scaled RMS of the error estimate of the converged step (radau5.f ESTRAD); may
@@ -671,7 +654,7 @@ impl Radau5 {
         }
         let norm = |this: &mut Self, est: &mut Vec<f64>| {
             this.stats.linear_solves += 1;
-            this.lu_real.solve_in_place(est, &mut this.rscratch);
+            this.lu_real.solve_in_place(est);
             let s: f64 = est
                 .iter()
                 .zip(&this.scal)
