@@ -20,10 +20,11 @@
 //! evaluated anew at the next step start; the whole Jacobian is evaluated at the start and
 //! when the Newton iteration fails with a Jacobian that is not entirely current (first
 //! the fast columns, then everything: simplified Newton converges to the same stages with
-//! any Jacobian that lets it converge, so this changes only its speed). The two LU
-//! factorisations (partial pivoting, [`RealLu`], [`ComplexLu`]) are redone whenever h changes, except
-//! that a step-size change by a factor in [1, 1.2] with a reusable Jacobian is not taken,
-//! so that nothing is refactorised.
+//! any Jacobian that lets it converge, so this changes only its speed; the error estimate's
+//! filter (γ/h · I − J)⁻¹ uses the same J, as in radau5.f with a reused Jacobian). The two
+//! LU factorisations (partial pivoting, [`RealLu`], [`ComplexLu`]) are redone whenever h
+//! changes, except that a step-size change by a factor in [1, 1.2] with a reusable Jacobian
+//! is not taken, so that nothing is refactorised.
 //!
 //! - Error norm: err = ‖(γ/h · I − J)⁻¹ (f(t, y) + (e₁z₁ + e₂z₂ + e₃z₃)/h)‖ (RMS, scaled by
 //!   scᵢ = atolᵢ′ + rtol′ |yᵢ|), accepted when err < 1. As in `radau5.f` the user's tolerances
