@@ -1,6 +1,7 @@
 //! The ODE system interface ẋ = f(t, x) used by every integrator in this module.
 
 use std::convert::Infallible;
+use std::ops::Range;
 
 use super::{Failure, Stats};
 
@@ -36,6 +37,14 @@ pub trait OdeSystem {
     /// end: f is then smooth over each step. `None` returns to f as a function of t alone
     /// (the default does nothing).
     fn enter_piece(&mut self, _start: Option<f64>) {}
+
+    /// The columns of the Jacobian ∂f/∂x (a range of state components) through which it
+    /// changes fast along a solution: a stiff integrator may refresh these columns alone
+    /// between full Jacobians (RADAU5 does, falling back to a full Jacobian when its Newton
+    /// iteration fails). Default: every column (no such structure).
+    fn fast_jacobian_columns(&self) -> Range<usize> {
+        0..self.dim()
+    }
 }
 
 impl<S: OdeSystem + ?Sized> OdeSystem for &mut S {
@@ -52,6 +61,10 @@ impl<S: OdeSystem + ?Sized> OdeSystem for &mut S {
     fn enter_piece(&mut self, start: Option<f64>) {
         (**self).enter_piece(start);
     }
+
+    fn fast_jacobian_columns(&self) -> Range<usize> {
+        (**self).fast_jacobian_columns()
+    }
 }
 
 impl<S: OdeSystem + ?Sized> OdeSystem for Box<S> {
@@ -67,6 +80,10 @@ impl<S: OdeSystem + ?Sized> OdeSystem for Box<S> {
     }
     fn enter_piece(&mut self, start: Option<f64>) {
         (**self).enter_piece(start);
+    }
+
+    fn fast_jacobian_columns(&self) -> Range<usize> {
+        (**self).fast_jacobian_columns()
     }
 }
 
