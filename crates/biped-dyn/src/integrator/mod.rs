@@ -355,10 +355,6 @@ pub trait Observer {
     fn event(&mut self, _index: usize, _t: f64, _x: &[f64]) {}
     /// The initial point and every accepted step end.
     fn step(&mut self, _t: f64, _x: &[f64]) {}
-    /// Every accepted step [t₀, t₁] with its interpolant (valid on the step only during this
-    /// call; [`StepPolynomial::capture`] keeps it), before `step(t₁, …)`; a step cut short by
-    /// a terminal event is reported up to the event.
-    fn dense_step(&mut self, _t0: f64, _t1: f64, _dense: &dyn Fn(f64, &mut [f64])) {}
 }
 
 impl Observer for () {}
@@ -916,7 +912,9 @@ fn drive<St: Stepper, S: OdeSystem, O: Observer + ?Sized>(
                 let outcome = if options.refine_event_state {
                     match st.truncate(sys, tr) {
                         Ok(()) => {
-                            observer.dense_step(st.t_prev(), tr, &|t, out| st.interp(t, out));
+                            sys.accepted_step(st.t_prev(), tr, st.x(), &|t, out| {
+                                st.interp(t, out);
+                            });
                             Outcome::Event {
                                 index,
                                 t: tr,
@@ -930,8 +928,8 @@ fn drive<St: Stepper, S: OdeSystem, O: Observer + ?Sized>(
                         },
                     }
                 } else {
-                    observer.dense_step(ta, tr, &|t, out| st.interp(t, out));
                     st.interp(tr, &mut scratch);
+                    sys.accepted_step(ta, tr, &scratch, &|t, out| st.interp(t, out));
                     Outcome::Event {
                         index,
                         t: tr,
@@ -944,7 +942,7 @@ fn drive<St: Stepper, S: OdeSystem, O: Observer + ?Sized>(
             observer.event(index, tr, &scratch);
         }
         samples.emit_upto(tb, st, &mut scratch, observer);
-        observer.dense_step(ta, tb, &|t, out| st.interp(t, out));
+        sys.accepted_step(ta, tb, st.x(), &|t, out| st.interp(t, out));
         observer.step(tb, st.x());
         if pieces && tb >= bound && bound < t_end {
             // on a breakpoint: the next piece's rhs from here, the method's state kept

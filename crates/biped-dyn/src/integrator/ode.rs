@@ -45,6 +45,14 @@ pub trait OdeSystem {
     fn fast_jacobian_columns(&self) -> Range<usize> {
         0..self.dim()
     }
+
+    /// Called by the drivers with every accepted step [t₀, t₁]: the state x₁ at its end and
+    /// the step's interpolant `dense` (valid on the step, only during this call), after the
+    /// step's samples and events and before the next piece is entered; a step cut short by a
+    /// terminal event is reported up to the event. Lets a system follow quantities of its own
+    /// along the solution (the closed loop's torque peaks). Default: nothing.
+    fn accepted_step(&mut self, _t0: f64, _t1: f64, _x1: &[f64], _dense: &dyn Fn(f64, &mut [f64])) {
+    }
 }
 
 impl<S: OdeSystem + ?Sized> OdeSystem for &mut S {
@@ -65,6 +73,9 @@ impl<S: OdeSystem + ?Sized> OdeSystem for &mut S {
     fn fast_jacobian_columns(&self) -> Range<usize> {
         (**self).fast_jacobian_columns()
     }
+    fn accepted_step(&mut self, t0: f64, t1: f64, x1: &[f64], dense: &dyn Fn(f64, &mut [f64])) {
+        (**self).accepted_step(t0, t1, x1, dense);
+    }
 }
 
 impl<S: OdeSystem + ?Sized> OdeSystem for Box<S> {
@@ -84,6 +95,9 @@ impl<S: OdeSystem + ?Sized> OdeSystem for Box<S> {
 
     fn fast_jacobian_columns(&self) -> Range<usize> {
         (**self).fast_jacobian_columns()
+    }
+    fn accepted_step(&mut self, t0: f64, t1: f64, x1: &[f64], dense: &dyn Fn(f64, &mut [f64])) {
+        (**self).accepted_step(t0, t1, x1, dense);
     }
 }
 

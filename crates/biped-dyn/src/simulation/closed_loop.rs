@@ -14,16 +14,24 @@
 //! piece's end ([`OdeSystem::enter_piece`]), so that the rhs is smooth inside every step;
 //! outside such a driver (rows, RK4) both are the pure functions of t of `noise.rs` and
 //! `square_wave.rs`.
+//!
+//! While a phase is integrated the closed loop also follows the largest |u_i| and ‖f̃‖ of
+//! the phase ([`ClosedLoop::track_peaks`]): at every accepted step end
+//! ([`OdeSystem::accepted_step`]) and inside the steps (`step_peaks.rs`).
 
 use arc_core::DynamicsError;
 use arc_core::control::uncertainty::{SensorNoise, UnmodeledTerm};
 use arc_core::control::{ControlError, Controller, ReferenceSample, SampleSpec};
 use thiserror::Error;
 
+use super::step_peaks::StepPeaks;
 use crate::cancel::CancelToken;
 use crate::gait::{Gait, GaitError};
 use crate::integrator::OdeSystem;
 use crate::{Biped, BipedParams, NDOF, Side};
+
+/// The channels of a phase's extremes: |u_i| of the applied torque (9), then ‖f̃‖.
+pub(crate) const EXTREME_CHANNELS: usize = NDOF + 1;
 
 /// Why the right-hand side could not be evaluated.
 #[derive(Debug, Error)]
@@ -192,6 +200,14 @@ pub struct ClosedLoop<'a> {
     pub(crate) state_dot: Vec<f64>,
     measured: [f64; 2 * NDOF],
     tau: [f64; NDOF],
+    // the phase's extremes: followed while `tracking`, the first failure kept
+    peaks: StepPeaks<EXTREME_CHANNELS>,
+    tracking: bool,
+    peaks_error: Option<ClosedLoopError>,
+    peak_x: Vec<f64>,
+    // the last accepted step end (t, x), for a jump of the channels there
+    last_end: Option<f64>,
+    last_x: Vec<f64>,
 }
 
 impl<'a> ClosedLoop<'a> {
@@ -215,6 +231,12 @@ impl<'a> ClosedLoop<'a> {
             state_dot: vec![0.0; m],
             measured: [0.0; 2 * NDOF],
             tau: [0.0; NDOF],
+            peaks: StepPeaks::default(),
+            tracking: false,
+            peaks_error: None,
+            peak_x: vec![0.0; 2 * NDOF + m],
+            last_end: None,
+            last_x: vec![0.0; 2 * NDOF + m],
         }
     }
 
@@ -349,6 +371,76 @@ impl<'a> ClosedLoop<'a> {
         }
         Ok(())
     }
+
+    /// The torque the plant applies at (t, x) (the controller's, or `held` in sampled mode)
+    /// and ‖f̃(t, q, q̇)‖; the noise is the sample of t.
+    ///
+    /// # Errors
+    /// The reference, the controller or the unmodeled term failed.
+    fn applied(
+        &mut self,
+        t: f64,
+        x: &[f64],
+        held: Option<&[f64; NDOF]>,
+    ) -> Result<([f64; NDOF], f64), ClosedLoopError> {
+        let u = match held {
+            Some(u) => *u,
+            None => {
+                self.evaluate_control(t, x)?;
+                self.u
+            }
+        };
+        self.evaluate_unmodeled(t, &x[..NDOF], &x[NDOF..2 * NDOF])?;
+        Ok((u, self.f_tilde.iter().map(|f| f * f).sum::<f64>().sqrt()))
+    }
+
+    /// The extreme channels at (t, x) under the current hold: |u_i| (9) and ‖f̃‖.
+    fn extreme_channels(
+        &mut self,
+        t: f64,
+        x: &[f64],
+    ) -> Result<[f64; EXTREME_CHANNELS], ClosedLoopError> {
+        let held = self.held.as_ref().map(|h| h.u);
+        let (u, f_norm) = self.applied(t, x, held.as_ref())?;
+        let mut g = [0.0; EXTREME_CHANNELS];
+        for (gi, ui) in g.iter_mut().zip(u) {
+            *gi = ui.abs();
+        }
+        g[NDOF] = f_norm;
+        Ok(g)
+    }
+
+    /// Starts following the extremes of an integration from (t₀, x₀) (after setting the hold
+    /// of a sampled period): every accepted step is then taken into the phase's peaks.
+    ///
+    /// # Errors
+    /// The channels could not be evaluated at (t₀, x₀).
+    pub(crate) fn track_peaks(&mut self, t0: f64, x0: &[f64]) -> Result<(), ClosedLoopError> {
+        let g0 = self.extreme_channels(t0, x0)?;
+        self.peaks.start(t0, g0);
+        self.peaks_error = None;
+        self.tracking = true;
+        self.last_end = None;
+        Ok(())
+    }
+
+    /// Stops following and returns, per channel, the largest value since
+    /// [`ClosedLoop::track_peaks`], located inside the accepted steps.
+    ///
+    /// # Errors
+    /// The first failure of the channels during or after the integration.
+    pub(crate) fn finish_peaks(&mut self) -> Result<[f64; EXTREME_CHANNELS], ClosedLoopError> {
+        self.tracking = false;
+        if let Some(err) = self.peaks_error.take() {
+            return Err(err);
+        }
+        let mut peaks = std::mem::take(&mut self.peaks);
+        let mut x = std::mem::take(&mut self.peak_x);
+        let best = peaks.finish(&mut x, |t, x| self.extreme_channels(t, x));
+        self.peaks = peaks;
+        self.peak_x = x;
+        best
+    }
 }
 
 impl OdeSystem for ClosedLoop<'_> {
@@ -405,6 +497,8 @@ impl OdeSystem for ClosedLoop<'_> {
         }
     }
 
+    /// Also, while the extremes are followed, a piece entered at the last accepted step end
+    /// adds the channels just after the jump there (the square wave's other sign).
     fn enter_piece(&mut self, start: Option<f64>) {
         self.piece_noise_sample = start
             .zip(self.plant.noise.as_ref())
@@ -412,6 +506,18 @@ impl OdeSystem for ClosedLoop<'_> {
         if let Some(term) = &mut self.plant.unmodeled {
             term.enter_piece(start);
         }
+        let Some(t) = start.filter(|&t| self.tracking && self.last_end == Some(t)) else {
+            return;
+        };
+        if self.peaks_error.is_some() {
+            return;
+        }
+        let x = std::mem::take(&mut self.last_x);
+        match self.extreme_channels(t, &x) {
+            Ok(g) => self.peaks.jump(t, g),
+            Err(err) => self.peaks_error = Some(err),
+        }
+        self.last_x = x;
     }
 
     /// The q̇ columns. The robust term's slope in ξ (eq. (12): K_s in the boundary layer, up
@@ -421,5 +527,20 @@ impl OdeSystem for ClosedLoop<'_> {
     /// Newton iteration of RADAU5 converging in most steps (docs/work-precision.md).
     fn fast_jacobian_columns(&self) -> std::ops::Range<usize> {
         NDOF..2 * NDOF
+    }
+
+    /// Takes the step into the phase's extremes while they are followed
+    /// ([`ClosedLoop::track_peaks`]); a failure of the channels is kept for
+    /// [`ClosedLoop::finish_peaks`].
+    fn accepted_step(&mut self, t0: f64, t1: f64, x1: &[f64], dense: &dyn Fn(f64, &mut [f64])) {
+        if !self.tracking || self.peaks_error.is_some() {
+            return;
+        }
+        match self.extreme_channels(t1, x1) {
+            Ok(g1) => self.peaks.push(t0, t1, x1.len(), dense, g1),
+            Err(err) => self.peaks_error = Some(err),
+        }
+        self.last_end = Some(t1);
+        self.last_x.copy_from_slice(x1);
     }
 }

@@ -12,7 +12,8 @@
 //!
 //! The phase ends without touchdown at the end of the allowed phase range (step too long).
 //! The step's extremes are taken at every accepted integrator step and at the recorded rows,
-//! and located inside the steps on the dense output ([`super::step_peaks`]).
+//! and located inside the steps on the dense output, by the closed loop while it is
+//! integrated ([`ClosedLoop::track_peaks`], [`super::step_peaks`]).
 
 use arc_core::control::Controller;
 use nalgebra::Vector3;
@@ -23,11 +24,10 @@ use super::hybrid_loop::{HybridPlant, Impact, Phase, Stop, Touchdown, failure};
 use super::outcome::FailureKind;
 use super::recording::Sample;
 use super::run::SimulationSetupError;
-use super::step_peaks::interior_peaks;
 use crate::gait::Gait;
 use crate::integrator::{
     Arming, Direction, Event, Failure, IntegrateOptions, Observer, Outcome as PhaseOutcome,
-    Sampling, StepPolynomial, integrate_until_observed,
+    Sampling, integrate_until_observed,
 };
 use crate::model::body;
 use crate::{NDOF, NPARAMS, Side, impact_map};
@@ -83,24 +83,6 @@ fn evaluate(
     Ok(sample)
 }
 
-/// The torque and ‖f̃‖ the plant applied at (t, x): the controller's torque, or the held one.
-fn applied(
-    cl: &mut ClosedLoop<'_>,
-    t: f64,
-    x: &[f64],
-    held: Option<&[f64; NDOF]>,
-) -> Result<([f64; NDOF], f64), ClosedLoopError> {
-    let u = match held {
-        Some(u) => *u,
-        None => {
-            cl.evaluate_control(t, x)?;
-            cl.u
-        }
-    };
-    cl.evaluate_unmodeled(t, &x[..NDOF], &x[NDOF..2 * NDOF])?;
-    Ok((u, cl.f_tilde.iter().map(|f| f * f).sum::<f64>().sqrt()))
-}
-
 /// Grid times k·period in [from, to) on the global clock.
 fn grid(from: f64, to: f64, period: f64) -> Vec<f64> {
     let first = (from / period).ceil() as i64;
@@ -111,74 +93,26 @@ fn grid(from: f64, to: f64, period: f64) -> Vec<f64> {
         .collect()
 }
 
-/// Keeps the requested samples, every accepted step's end state and its dense output (the
-/// first `polys_used` of `polys`, whose buffers are reused from segment to segment), for
-/// states of dimension `n`.
-struct PhaseTrace {
-    n: usize,
-    sample_t: Vec<f64>,
-    sample_x: Vec<f64>,
-    step_t: Vec<f64>,
-    step_x: Vec<f64>,
-    polys: Vec<StepPolynomial>,
-    polys_used: usize,
+/// Keeps the requested samples of a segment (row-major, n values per sample).
+#[derive(Default)]
+struct Samples {
+    t: Vec<f64>,
+    x: Vec<f64>,
 }
 
-impl PhaseTrace {
-    fn new(n: usize) -> Self {
-        Self {
-            n,
-            sample_t: Vec::new(),
-            sample_x: Vec::new(),
-            step_t: Vec::new(),
-            step_x: Vec::new(),
-            polys: Vec::new(),
-            polys_used: 0,
-        }
-    }
-
+impl Samples {
     /// Empty, keeping the buffers.
     fn clear(&mut self) {
-        self.sample_t.clear();
-        self.sample_x.clear();
-        self.step_t.clear();
-        self.step_x.clear();
-        self.polys_used = 0;
+        self.t.clear();
+        self.x.clear();
     }
 }
 
-impl Observer for PhaseTrace {
+impl Observer for Samples {
     fn sample(&mut self, t: f64, x: &[f64]) {
-        self.sample_t.push(t);
-        self.sample_x.extend_from_slice(x);
+        self.t.push(t);
+        self.x.extend_from_slice(x);
     }
-    fn step(&mut self, t: f64, x: &[f64]) {
-        self.step_t.push(t);
-        self.step_x.extend_from_slice(x);
-    }
-    fn dense_step(&mut self, t0: f64, t1: f64, dense: &dyn Fn(f64, &mut [f64])) {
-        if self.polys_used == self.polys.len() {
-            self.polys.push(StepPolynomial::default());
-        }
-        self.polys[self.polys_used].capture(t0, t1, self.n, dense);
-        self.polys_used += 1;
-    }
-}
-
-/// The channels of a step's extremes at (t, x): |u_i| (9) and ‖f̃‖.
-fn extreme_channels(
-    cl: &mut ClosedLoop<'_>,
-    t: f64,
-    x: &[f64],
-    held: Option<&[f64; NDOF]>,
-) -> Result<[f64; NDOF + 1], ClosedLoopError> {
-    let (u, f_norm) = applied(cl, t, x, held)?;
-    let mut g = [0.0; NDOF + 1];
-    for (gi, ui) in g.iter_mut().zip(u) {
-        *gi = ui.abs();
-    }
-    g[NDOF] = f_norm;
-    Ok(g)
 }
 
 /// How one integration segment ended.
@@ -347,7 +281,7 @@ impl HybridPlant for RigidPlant<'_> {
         };
         let mut cl = ClosedLoop::new(self.plant, controller, gait);
         cl.limit_evaluations(budget.rhs_evals_per_step);
-        let mut trace = PhaseTrace::new(x.len());
+        let mut trace = Samples::default();
         // integrate the phase, segment by segment in sampled mode
         let (te, x_minus, held_u) = loop {
             let seg_end = segment_end(t);
@@ -389,6 +323,8 @@ impl HybridPlant for RigidPlant<'_> {
                 }
             };
             trace.clear();
+            cl.track_peaks(t, &x)
+                .map_err(|e| fail_here(&x, format!("recording: {e}")))?;
             let steps_left = budget.steps_per_step.saturating_sub(steps_used);
             let options = options_for(
                 Sampling::At(grid(t, seg_end, config.record_period)),
@@ -407,30 +343,15 @@ impl HybridPlant for RigidPlant<'_> {
             recording.add_stats(&run.stats);
             steps_used += run.stats.accepted;
             let n = x.len();
-            let recorded = trace.sample_t.iter().enumerate().try_for_each(|(i, ts)| {
-                let row = evaluate(
-                    &mut cl,
-                    *ts,
-                    &trace.sample_x[i * n..(i + 1) * n],
-                    held.as_ref(),
-                )?;
+            let recorded = trace.t.iter().enumerate().try_for_each(|(i, ts)| {
+                let row = evaluate(&mut cl, *ts, &trace.x[i * n..(i + 1) * n], held.as_ref())?;
                 recording.push(&row, side, k);
                 Ok::<(), ClosedLoopError>(())
             });
             recorded.map_err(|e| fail_here(&x, format!("recording: {e}")))?;
-            let extremes = (|| {
-                let ends = trace.step_t.iter().enumerate().map(|(i, ts)| {
-                    let xi = &trace.step_x[i * n..(i + 1) * n];
-                    extreme_channels(&mut cl, *ts, xi, held.as_ref())
-                });
-                let ends = ends.collect::<Result<Vec<_>, _>>()?;
-                let polys = &trace.polys[..trace.polys_used];
-                let mut scratch = vec![0.0; n];
-                interior_peaks(&trace.step_t, &ends, polys, &mut scratch, |ts, xs| {
-                    extreme_channels(&mut cl, ts, xs, held.as_ref())
-                })
-            })();
-            let peaks = extremes.map_err(|e| fail_here(&x, format!("recording: {e}")))?;
+            let peaks = cl
+                .finish_peaks()
+                .map_err(|e| fail_here(&x, format!("recording: {e}")))?;
             let u_peak: [f64; NDOF] = std::array::from_fn(|i| peaks[i]);
             recording.extreme(k, &u_peak, peaks[NDOF]);
             let segment = match run.outcome {
