@@ -172,3 +172,43 @@ def test_ctrl_c_on_a_sweep_counts_the_runs_on_disk_and_the_same_command_resumes(
         check=True,
     )
     assert f"12 runs ({on_disk} already on disk, {12 - on_disk} run now)" in again.stdout
+
+
+#: fig3 whose figure step receives Ctrl-C inside a weak-reference callback (as when a figure is
+#: being collected): Python's handler raises ``KeyboardInterrupt`` there, CPython ignores it
+#: ("Exception ignored in ... KeyboardInterrupt"), and the step then works on for 60 s.
+LOST_INTERRUPT = (
+    "import signal, sys, time, weakref\n"
+    "import arcbiped.experiments.fig3 as fig3\n"
+    "write = fig3.write_run_figures\n"
+    "class Collected: pass\n"
+    "def callback(_):\n"
+    "    signal.raise_signal(signal.SIGINT)  # the handler runs inside this callback\n"
+    "def figures(*args, **kwargs):\n"
+    "    ref = weakref.ref(Collected(), callback)  # the referent dies at once: callback runs\n"
+    "    time.sleep(60)\n"
+    "    return write(*args, **kwargs)\n"
+    "fig3.write_run_figures = figures\n"
+    "from arcbiped.cli import main\n"
+    "sys.exit(main(sys.argv[1:]))\n"
+)
+
+
+def test_an_interrupt_lost_in_a_finalizer_still_stops_the_command(tmp_path: Path) -> None:
+    out = tmp_path / "fig3"
+    start = time.monotonic()
+    done = subprocess.run(
+        [sys.executable, "-c", LOST_INTERRUPT, "fig3", "--out", str(out)],
+        capture_output=True,
+        text=True,
+        env=_env(),
+        timeout=GUARD,
+        check=False,
+    )
+    elapsed = time.monotonic() - start
+    print(f"fig3 with a lost interrupt exited after {elapsed:.2f} s")
+    assert done.returncode == 130, done.stderr
+    _assert_one_interrupt_line(done.stderr, "fig3")
+    assert "Exception ignored" not in done.stderr
+    assert elapsed < 60.0, "the interrupt was not delivered again: the figure step slept on"
+    assert not (out / "metrics.json").exists()

@@ -1,7 +1,5 @@
 """``python -m arcbiped`` runs the command-line interface."""
 
-import sys
+from arcbiped.cli import run
 
-from arcbiped.cli import main
-
-sys.exit(main())
+run()

@@ -11,7 +11,11 @@ Every subcommand gets one contract from :func:`main` (a single wrapper, no per-c
   temporary file + rename, so a file on disk is whole), exit code 1.
 - **Ctrl-C** (``KeyboardInterrupt``): one line, exit code 130; complete files stay on disk
   (a command may add a word through its ``interrupted`` hook: the sweep counts its runs on
-  disk and says that the same command resumes).
+  disk and says that the same command resumes). Python raises ``KeyboardInterrupt`` wherever
+  the main thread is when its handler runs; if that is a finalizer or a weak-reference
+  callback (a figure being collected), CPython ignores the exception and the command would go
+  on. :func:`main` therefore repeats a Ctrl-C until the command has stopped
+  (:func:`_insistent_interrupts`).
 
 Adding a command: write ``_add_NAME(sub)`` that creates the parser with :func:`add_command`
 (its function, the argument holding the output folder, an optional interrupt hook), adds the
@@ -25,10 +29,15 @@ argparse types for counts and durations.
 
 from __future__ import annotations
 
+import _thread
 import argparse
+import contextlib
 import errno
+import os
+import signal
 import sys
-from collections.abc import Callable, Sequence
+import threading
+from collections.abc import Callable, Iterator, Sequence
 from pathlib import Path
 from typing import Any, NoReturn, cast
 
@@ -530,6 +539,62 @@ def _load_numpy_bridge() -> None:
     mirror(np.zeros(9))
 
 
+#: Seconds between the repeats of a Ctrl-C that has not stopped the command yet: far longer
+#: than a command takes to unwind after an interrupt (so a repeat does not land in that
+#: unwinding), short against the time a user waits.
+REDELIVERY_DELAY = 0.5
+
+
+@contextlib.contextmanager
+def _insistent_interrupts() -> Iterator[None]:
+    """Makes Ctrl-C stop the block even where Python loses the ``KeyboardInterrupt``.
+
+    Python raises it wherever the main thread is when the SIGINT handler runs; in a finalizer
+    or weak-reference callback (a figure being collected) CPython reports it as "Exception
+    ignored" and goes on, and so would the command. Here the first SIGINT also starts a timer
+    thread that sends SIGINT to the main thread again every :data:`REDELIVERY_DELAY` seconds
+    until the block is left (a real signal: it wakes a blocking call, which
+    ``_thread.interrupt_main`` would not), and an interrupt lost that way is not printed. Does
+    nothing when SIGINT does not have Python's default handler (embedding, another handler).
+    """
+    if signal.getsignal(signal.SIGINT) is not signal.default_int_handler:
+        yield
+        return
+    main_thread = threading.main_thread().ident
+    left = threading.Event()
+    repeater: list[threading.Thread] = []
+
+    def repeat() -> None:
+        while not left.wait(REDELIVERY_DELAY):
+            if hasattr(signal, "pthread_kill") and main_thread is not None:
+                signal.pthread_kill(main_thread, signal.SIGINT)
+            else:
+                _thread.interrupt_main()
+
+    def on_sigint(signum: int, frame: Any) -> None:
+        if not repeater:
+            repeater.append(threading.Thread(target=repeat, name="arcbiped-ctrl-c", daemon=True))
+            repeater[0].start()
+        raise KeyboardInterrupt
+
+    previous_hook = sys.unraisablehook
+
+    def hook(unraisable: Any) -> None:
+        if unraisable.exc_type is None or not issubclass(unraisable.exc_type, KeyboardInterrupt):
+            previous_hook(unraisable)
+
+    signal.signal(signal.SIGINT, on_sigint)
+    sys.unraisablehook = hook
+    try:
+        yield
+    finally:
+        left.set()
+        for thread in repeater:
+            thread.join()
+        signal.signal(signal.SIGINT, signal.default_int_handler)
+        sys.unraisablehook = previous_hook
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Runs the command line under the contract of this module; returns the exit code."""
     from arcbiped import ArcError
@@ -544,9 +609,10 @@ def main(argv: Sequence[str] | None = None) -> int:
         return EXIT_USAGE
     before = _files(folder)
     try:
-        if output_arg is not None:
-            _load_numpy_bridge()
-        result: int = args.func(args)
+        with _insistent_interrupts():
+            if output_arg is not None:
+                _load_numpy_bridge()
+            result: int = args.func(args)
     except KeyboardInterrupt:
         hook: InterruptHook | None = getattr(args, "interrupted", None)
         extra = hook(args) if hook is not None else None
@@ -559,3 +625,21 @@ def main(argv: Sequence[str] | None = None) -> int:
         print(f"{name}: error: {_message(err)}{written}", file=sys.stderr, flush=True)
         return code
     return result
+
+
+def run() -> NoReturn:
+    """The ``arcbiped`` program (the console script and ``python -m arcbiped``): :func:`main`,
+    then the exit with its code.
+
+    An interrupted command (code 130) flushes its streams and ends at once (``os._exit``):
+    in 2 of about 95 interrupted ``arcbiped results`` runs CPython's exit path still re-raised
+    SIGINT after :func:`main` had returned 130 (exit status −2), with one SIGINT received in
+    all (strace); the files of an interrupted command are complete on disk before
+    :func:`main` returns, so nothing of the interpreter's shutdown is needed.
+    """
+    code = main()
+    if code == EXIT_INTERRUPTED:
+        sys.stdout.flush()
+        sys.stderr.flush()
+        os._exit(code)
+    sys.exit(code)
