@@ -51,8 +51,9 @@ class RatesConfig(ExperimentConfig):
     """The rate study: base setup (the paper's), steps (50), rates, cases and κ."""
 
     steps: int = 50
-    #: No convergence re-runs (a sampled loop's integration error is far below its sampling
-    #: effect; each run states its integrator).
+    #: No convergence re-runs (a 10 kHz run at a tenth of the tolerance takes minutes); each
+    #: run states its integrator. An outcome at the edge of stability can change with the
+    #: tolerance (docs/model.md §4.6, "Outcomes at the edge of stability").
     convergence_check: bool = False
     #: Sample rates (Hz).
     rates: tuple[float, ...] = (250.0, 500.0, 1000.0, 2000.0, 5000.0, 10000.0)
