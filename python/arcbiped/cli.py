@@ -632,7 +632,7 @@ def run() -> NoReturn:
     then the exit with its code.
 
     An interrupted command (code 130) flushes its streams and ends at once (``os._exit``):
-    in 2 of about 95 interrupted ``arcbiped results`` runs CPython's exit path still re-raised
+    in 3 of about 150 interrupted ``arcbiped results`` runs CPython's exit path still re-raised
     SIGINT after :func:`main` had returned 130 (exit status −2), with one SIGINT received in
     all (strace); the files of an interrupted command are complete on disk before
     :func:`main` returns, so nothing of the interpreter's shutdown is needed.
