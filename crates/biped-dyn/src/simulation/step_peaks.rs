@@ -153,8 +153,8 @@ pub struct StepPeaks<const C: usize> {
     ends: Vec<End<C>>,
     /// Index of `ends[0]` among the phase's step ends.
     first_end: usize,
-    /// Steps whose margin still waits for the end after the next (at most one).
-    pending: Vec<Step<C>>,
+    /// The newest step, whose margin still waits for the end after the next.
+    pending: Option<Step<C>>,
     /// Steps that may still be searched, in order.
     candidates: Vec<Step<C>>,
     /// The largest end value of each channel so far.
@@ -170,7 +170,7 @@ impl<const C: usize> Default for StepPeaks<C> {
         Self {
             ends: Vec::new(),
             first_end: 0,
-            pending: Vec::new(),
+            pending: None,
             candidates: Vec::new(),
             best_end: [0.0; C],
             spare: Vec::new(),
@@ -182,7 +182,12 @@ impl<const C: usize> Default for StepPeaks<C> {
 impl<const C: usize> StepPeaks<C> {
     /// Starts a phase at t₀ with the channels `g0` there, dropping the previous phase.
     pub fn start(&mut self, t0: f64, g0: [f64; C]) {
-        for step in self.pending.drain(..).chain(self.candidates.drain(..)) {
+        for step in self
+            .pending
+            .take()
+            .into_iter()
+            .chain(self.candidates.drain(..))
+        {
             self.spare.push(step.poly);
         }
         self.ends.clear();
@@ -208,21 +213,19 @@ impl<const C: usize> StepPeaks<C> {
         let mut poly = self.spare.pop().unwrap_or_default();
         poly.capture(t0, t1, n, dense);
         let index = self.first_end + self.ends.len() - 1;
-        self.pending.push(Step {
+        self.ends.push(End { t: t1, g: g1 });
+        for (b, v) in self.best_end.iter_mut().zip(g1) {
+            *b = b.max(v);
+        }
+        // a step j is final once end j + 2 is known: the step before this one is
+        let newest = Step {
             poly,
             left,
             right: g1,
             margin: [f64::INFINITY; C],
             index,
-        });
-        self.ends.push(End { t: t1, g: g1 });
-        for (b, v) in self.best_end.iter_mut().zip(g1) {
-            *b = b.max(v);
-        }
-        // a step j is final once end j + 2 is known
-        let last = self.first_end + self.ends.len() - 1;
-        while self.pending.first().is_some_and(|s| s.index + 2 <= last) {
-            let step = self.pending.remove(0);
+        };
+        if let Some(step) = self.pending.replace(newest) {
             self.settle(step);
         }
         if self.ends.len() > 4 {
@@ -242,7 +245,7 @@ impl<const C: usize> StepPeaks<C> {
         if last.t != t {
             return;
         }
-        for step in std::mem::take(&mut self.pending) {
+        if let Some(step) = self.pending.take() {
             self.settle(step);
         }
         self.first_end += self.ends.len();
@@ -300,7 +303,7 @@ impl<const C: usize> StepPeaks<C> {
     /// Polynomials held: pending and candidate steps.
     #[must_use]
     pub fn held(&self) -> usize {
-        self.pending.len() + self.candidates.len()
+        usize::from(self.pending.is_some()) + self.candidates.len()
     }
 
     /// Per channel, the maximum over the phase's steps; `x`: scratch of the state's dimension,
@@ -313,7 +316,7 @@ impl<const C: usize> StepPeaks<C> {
         x: &mut [f64],
         mut g: impl FnMut(f64, &[f64]) -> Result<[f64; C], E>,
     ) -> Result<[f64; C], E> {
-        for step in std::mem::take(&mut self.pending) {
+        if let Some(step) = self.pending.take() {
             self.settle(step);
         }
         let mut best = self.best_end;
