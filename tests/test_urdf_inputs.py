@@ -1,10 +1,10 @@
 """The single-state calls of ``arcbiped.Robot`` read every input layout the same way.
 
-A C-contiguous float64 vector is copied by memcpy, a strided one through a numpy view, anything
-else is converted first (crates/arc-py/src/conv.rs). Each layout must give exactly what the
-batched form gives for the same state (its rows are read by another path, a borrowed (N, n)
-array), for a short and a long chain; outputs are fresh arrays; bad shapes and non-finite
-entries are errors naming the argument.
+A float64 vector of any strides is copied entry by entry into an inline buffer (a heap one past
+32 coordinates), anything else is converted first (crates/arc-py/src/conv.rs). Each layout must
+give exactly what the batched form gives for the same state (its rows are read by another path,
+a borrowed (N, n) array), for a short chain, a long one and one past the inline buffer; outputs
+are fresh arrays; bad shapes and non-finite entries are errors naming the argument.
 """
 
 from __future__ import annotations
@@ -17,7 +17,7 @@ import pytest
 import arcbiped
 from urdf_models import chain_urdf
 
-SIZES = [3, 20]
+SIZES = [3, 20, 40]
 
 Layout = Callable[[np.ndarray], object]
 LAYOUTS: dict[str, Layout] = {

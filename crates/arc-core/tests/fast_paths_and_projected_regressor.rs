@@ -5,14 +5,15 @@
 //! - X_base from the kinematics pass = the product of the public X_J(q) X_tree;
 //! - RNEA(q, q̇, q̈) − G(q) = M q̈ + C q̇ with M from the CRBA and C from the world-frame Coriolis
 //!   pass (neither uses the fast paths);
-//! - the projected regressor (`projected_regressor_into`) = Y_π P and Y_π π₀ from the full
-//!   regressor, for a grouping with whole links, sparse and dense directions and a π₀.
+//! - the projected regressor (`projected_regressor_into`, and `projected_regressor_rows_into`
+//!   with Y row-major) = Y_π P and Y_π π₀ from the full regressor, for a grouping with whole
+//!   links, sparse and dense directions and a π₀.
 
 mod common;
 
 use arc_core::algorithms::{
     RegressorPlan, coriolis_matrix_into, full_regressor_into, gravity_into, mass_matrix_into,
-    projected_regressor_into, rnea_into, update_kinematics,
+    projected_regressor_into, projected_regressor_rows_into, rnea_into, update_kinematics,
 };
 use arc_core::spatial::{Inertia, PARAMS_PER_BODY, Transform};
 use arc_core::{Joint, Model, ModelBuilder, ParameterGrouping, Workspace};
@@ -168,6 +169,29 @@ fn projected_regressor_equals_full_regressor_times_p() {
         let err_f0 = rel_err(f0.as_slice(), f0_expected.as_slice());
         assert!(err_y < IDENTITY_TOL, "seed {seed}: Y error {err_y:e}");
         assert!(err_f0 < IDENTITY_TOL, "seed {seed}: f0 error {err_f0:e}");
+        // the row-major form: entry (j, c) at j · p + c, the same values
+        let mut rows_into = |y: &mut [f64], f0: &mut [f64]| {
+            projected_regressor_rows_into(model, ws, &plan, &q, &qd, &qdr, &qddr, y, f0)
+        };
+        let mut y_rows = vec![7.0; n * p];
+        let mut f0_rows = vec![-3.0; n];
+        rows_into(&mut y_rows, &mut f0_rows).expect("row-major projected regressor");
+        let y_expected_rows = y_expected.transpose();
+        let err_rows = rel_err(&y_rows, y_expected_rows.as_slice());
+        let err_f0_rows = rel_err(&f0_rows, f0_expected.as_slice());
+        assert!(
+            err_rows < IDENTITY_TOL,
+            "seed {seed}: row-major Y error {err_rows:e}"
+        );
+        assert!(
+            err_f0_rows < IDENTITY_TOL,
+            "seed {seed}: row-major f0 error {err_f0_rows:e}"
+        );
+        let rejected = rows_into(&mut vec![0.0; n * p - 1], &mut f0_rows);
+        assert!(
+            rejected.is_err(),
+            "seed {seed}: a short row-major Y must be rejected"
+        );
     });
 }
 

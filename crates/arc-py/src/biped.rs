@@ -12,7 +12,7 @@ use std::sync::{Mutex, MutexGuard, PoisonError};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-use crate::conv::{self, Batch};
+use crate::conv::{self, Batch, Vector};
 use crate::errors::{ErrorKind, OrRaise, dynamics_kind, new_err};
 
 /// Number of inertial parameters of the full regressor (10 per body, 9 bodies).
@@ -75,10 +75,10 @@ impl PyBiped {
         self.state(py).inner.clone()
     }
 
-    fn read<'py>(py: Python<'py>, name: &str, obj: &Bound<'py, PyAny>) -> PyResult<Vec<f64>> {
+    fn read<'py>(py: Python<'py>, name: &str, obj: &Bound<'py, PyAny>) -> PyResult<Vector<'py>> {
         let v = conv::read_vector(name, obj, NDOF)?;
-        conv::ensure_finite(py, name, v.as_slice())?;
-        Ok(v.into_vec())
+        conv::ensure_finite(py, name, &v)?;
+        Ok(v)
     }
 
     fn read_state(py: Python<'_>, name: &str, obj: &Bound<'_, PyAny>) -> PyResult<[f64; NDOF]> {
@@ -179,7 +179,7 @@ impl PyBiped {
         let st = &mut *guard;
         let q = Self::read(py, "q", q)?;
         st.inner.mass_matrix_into(&q, &mut st.matrix).or_raise(py)?;
-        Ok(conv::matrix_out(py, &st.matrix))
+        conv::matrix_out(py, &st.matrix)
     }
 
     /// C(q, q̇), shape (9, 9), with Ṁ − 2C skew-symmetric (Christoffel-consistent).
@@ -195,7 +195,7 @@ impl PyBiped {
         st.inner
             .coriolis_matrix_into(&q, &qd, &mut st.matrix)
             .or_raise(py)?;
-        Ok(conv::matrix_out(py, &st.matrix))
+        conv::matrix_out(py, &st.matrix)
     }
 
     /// G(q), shape (9,).
@@ -298,7 +298,7 @@ impl PyBiped {
             .regressor_into(&q, &qd, &qdr, &qddr, &mut st.y, &mut st.f0)
             .or_raise(py)?;
         Ok((
-            conv::matrix_out(py, &st.y),
+            conv::matrix_out(py, &st.y)?,
             conv::vector_out(py, st.f0.as_slice()),
         ))
     }
@@ -321,7 +321,7 @@ impl PyBiped {
         st.inner
             .full_regressor_into(&q, &qd, &qdr, &qddr, &mut st.y_full)
             .or_raise(py)?;
-        Ok(conv::matrix_out(py, &st.y_full))
+        conv::matrix_out(py, &st.y_full)
     }
 
     /// The full parameter vector π (90,), so that ``full_regressor(...) @ parameters()`` is

@@ -1,35 +1,56 @@
 //! numpy ↔ Rust adapters shared by every binding.
 //!
-//! Inputs: [`read_vector`] (one length-n vector) and [`read_batch`] (an (N, n) batch, one state
-//! per row). Each accepts any array-like that numpy turns into a real numeric array (float64,
+//! Inputs: [`read_vector`] (one length-n vector; [`read_vector_into`] fills a caller's buffer in
+//! place) and [`read_batch`] (an (N, n) batch, one state per row). Each accepts any array-like that numpy turns into a real numeric array (float64,
 //! float32, integers, lists) and checks the shape strictly:
 //! `ShapeError("q: expected shape (9,), got (3, 3)")`. Strings, booleans, complex and object
-//! data are rejected with a `TypeMismatchError` (an `ArcError` and a `TypeError`). A C-contiguous float64 batch is borrowed without a
-//! copy, a C-contiguous float64 vector is memcpy'd (cheaper than a numpy borrow at n = 9);
-//! anything else is converted once. Finiteness is checked by [`ensure_finite`] (the core
-//! re-checks at its own entry points).
+//! data are rejected with a `TypeMismatchError` (an `ArcError` and a `TypeError`). A
+//! C-contiguous float64 batch is borrowed without a copy; a float64 vector is copied entry by
+//! entry into an inline buffer (no heap allocation and no numpy borrow, the cheapest read of the
+//! short vectors of single calls); anything else is converted once. Finiteness is checked by
+//! [`ensure_finite`] (the core re-checks at its own entry points).
 //!
-//! Outputs are new C-order float64 arrays: [`vector_out`] (n), [`matrix_out`] (n × p from a
-//! nalgebra matrix), [`batch_vectors_out`] (N × n) and [`batch_matrices_out`] (N × n × p) from
-//! row-major buffers.
+//! Outputs are new C-order float64 arrays: [`vector_out`] (n), [`RowMajor::to_pyarray`] (n × p,
+//! written row-major in place, e.g. by the core's row-major regressor), [`matrix_out`] (n × p
+//! from a nalgebra matrix), [`batch_vectors_out`] (N × n) and [`batch_matrices_out`]
+//! (N × n × p) from row-major buffers. The hot single-state calls (`Robot.inverse_dynamics`,
+//! `forward_dynamics`, `regressor`) keep inputs and results in inline buffers ([`Values`],
+//! [`RowMajor`]; larger ones spill to the heap), so that numpy's output arrays are their only
+//! allocations (docs/urdf.md, "The bindings' per-call cost").
 
-use numpy::ndarray::{Array2, Array3};
+use std::ops::Deref;
+
+use nalgebra::constraint::{SameNumberOfColumns, SameNumberOfRows, ShapeConstraint};
+use nalgebra::{DMatrixViewMut, Dyn};
+use numpy::ndarray::{Array2, Array3, ArrayView2};
 use numpy::{
     IntoPyArray, PyArray1, PyArray2, PyArray3, PyArrayDescrMethods, PyArrayMethods,
     PyReadonlyArray2, PyUntypedArray, PyUntypedArrayMethods,
 };
 use pyo3::prelude::*;
 use pyo3::sync::PyOnceLock;
+use smallvec::SmallVec;
 
 use crate::errors::{ErrorKind, new_err};
 
+/// Vector entries held inline: robots with up to this many coordinates read and stage their
+/// vectors without a heap allocation.
+const INLINE_VECTOR: usize = 32;
+
+/// Matrix entries held inline by [`RowMajor`] (e.g. a 2-joint arm's 2 × 20 regressor).
+const INLINE_MATRIX: usize = 64;
+
+/// The entries of one vector (q, τ, f0, …), inline up to [`INLINE_VECTOR`] entries.
+pub type Values = SmallVec<[f64; INLINE_VECTOR]>;
+
 /// A length-n float64 vector read from Python.
 ///
-/// The entries are always copied into a Rust buffer: for the short vectors of single calls
-/// (q, q̇ of length 9) a 72-byte copy costs less than registering a numpy borrow (measured
-/// ≈ 55 ns per argument less, see `bench/pinocchio_anchor.py`). Batches are borrowed instead.
+/// The entries are always copied, into an inline buffer: for the short vectors of single calls
+/// this costs less than registering a numpy borrow or allocating a `Vec` (measured with
+/// `bench/urdf_callgrind.py`). Batches are borrowed instead. Dereferences to the entries; a hot
+/// call reads into its own buffers with [`read_vector_into`] instead, so that no buffer moves.
 pub struct Vector<'py> {
-    values: Vec<f64>,
+    values: Values,
     source: Option<Bound<'py, PyArray1<f64>>>,
 }
 
@@ -40,17 +61,19 @@ impl<'py> Vector<'py> {
         &self.values
     }
 
-    /// The entries, by value.
-    #[must_use]
-    pub fn into_vec(self) -> Vec<f64> {
-        self.values
-    }
-
     /// The caller's array when it already was a C-contiguous float64 array of shape (n,)
     /// (so a validating function can hand it back unchanged, like `numpy.asarray`).
     #[must_use]
     pub fn source(&self) -> Option<&Bound<'py, PyArray1<f64>>> {
         self.source.as_ref()
+    }
+}
+
+impl Deref for Vector<'_> {
+    type Target = [f64];
+
+    fn deref(&self) -> &[f64] {
+        &self.values
     }
 }
 
@@ -81,7 +104,7 @@ impl Batch<'_> {
     #[must_use]
     pub fn as_slice(&self) -> &[f64] {
         match self {
-            // As in `Vector::as_slice`: contiguity was checked on construction.
+            // Contiguity was checked on construction.
             Self::Borrowed(array) => array.as_slice().unwrap_or(&[]),
             Self::Owned { values, .. } => values,
         }
@@ -185,14 +208,37 @@ fn convert<'py>(
         .cast_into::<PyUntypedArray>()?)
 }
 
-/// Reads a length-`n` float64 vector named `name` from any array-like.
+/// Reads a length-`n` float64 vector named `name` from any array-like (see [`read_vector_into`]).
 ///
-/// Fast path: a C-contiguous float64 ndarray of shape (n,), copied by memcpy. Otherwise the
-/// input is converted once (lists, float32, integers, non-contiguous or byte-swapped arrays).
+/// # Errors
+/// As [`read_vector_into`].
+pub fn read_vector<'py>(name: &str, obj: &Bound<'py, PyAny>, n: usize) -> PyResult<Vector<'py>> {
+    let mut values = Values::new();
+    read_vector_into(name, obj, n, &mut values)?;
+    let source = obj
+        .cast::<PyArray1<f64>>()
+        .ok()
+        .filter(|array| array.is_c_contiguous())
+        .cloned();
+    Ok(Vector { values, source })
+}
+
+/// Reads a length-`n` float64 vector named `name` from any array-like into `out` (replacing
+/// its entries).
+///
+/// Fast path: a float64 ndarray of shape (n,) (any strides), copied entry by entry: neither a
+/// numpy borrow nor a heap buffer. Otherwise the input is converted once (lists, float32,
+/// integers, byte-swapped arrays).
 ///
 /// # Errors
 /// `ShapeError` if the shape is not (n,); `TypeMismatchError` for non-numeric data.
-pub fn read_vector<'py>(name: &str, obj: &Bound<'py, PyAny>, n: usize) -> PyResult<Vector<'py>> {
+pub fn read_vector_into(
+    name: &str,
+    obj: &Bound<'_, PyAny>,
+    n: usize,
+    out: &mut Values,
+) -> PyResult<()> {
+    out.clear();
     if let Ok(array) = obj.cast::<PyArray1<f64>>() {
         if array.len() != n {
             return Err(shape_error(
@@ -202,26 +248,16 @@ pub fn read_vector<'py>(name: &str, obj: &Bound<'py, PyAny>, n: usize) -> PyResu
                 array.shape(),
             ));
         }
-        // `to_vec` is a plain memcpy for contiguous data (no borrow registration).
-        if let Ok(values) = array.to_vec() {
-            return Ok(Vector {
-                values,
-                source: Some(array.clone()),
-            });
+        out.extend((0..n).map_while(|i| array.get_owned(i)));
+        if out.len() == n {
+            return Ok(());
         }
-        let values = array.try_readonly()?.as_array().to_vec();
-        return Ok(Vector {
-            values,
-            source: None,
-        });
+        out.clear();
     }
     let array = convert(name, obj, &format!("({n},)"), |shape| shape == [n])?;
     let array = array.cast_into::<PyArray1<f64>>()?;
-    let values = array.try_readonly()?.as_array().to_vec();
-    Ok(Vector {
-        values,
-        source: None,
-    })
+    out.extend(array.try_readonly()?.as_array().iter().copied());
+    Ok(())
 }
 
 /// Reads an (N, `n`) float64 batch named `name` (one state per row; N ≥ 0) from any array-like.
@@ -296,18 +332,76 @@ pub fn vector_out<'py>(py: Python<'py>, values: &[f64]) -> Bound<'py, PyArray1<f
     PyArray1::from_slice(py, values)
 }
 
+/// A matrix held row-major, ready to become a C-order numpy array: written by the core (or
+/// copied from a nalgebra matrix) under a binding's scratch lock, turned into Python objects
+/// after the lock is released (inline up to [`INLINE_MATRIX`] entries).
+#[derive(Default)]
+pub struct RowMajor {
+    rows: usize,
+    cols: usize,
+    values: SmallVec<[f64; INLINE_MATRIX]>,
+}
+
+impl RowMajor {
+    /// Makes this a zero (rows × cols) matrix, to be written through [`Self::as_mut_slice`]
+    /// (in place: the inline buffer is never moved).
+    pub fn set_zeros(&mut self, rows: usize, cols: usize) {
+        (self.rows, self.cols) = (rows, cols);
+        self.values.clear();
+        self.values.resize(rows * cols, 0.0);
+    }
+
+    /// The entries, row-major: entry (i, j) at i · cols + j.
+    pub fn as_mut_slice(&mut self) -> &mut [f64] {
+        &mut self.values
+    }
+
+    /// Replaces the staged entries by those of a nalgebra matrix (which is column-major).
+    pub fn stage<R, C, S>(&mut self, matrix: &nalgebra::Matrix<f64, R, C, S>)
+    where
+        R: nalgebra::Dim,
+        C: nalgebra::Dim,
+        S: nalgebra::RawStorage<f64, R, C>,
+        ShapeConstraint: SameNumberOfRows<R, Dyn> + SameNumberOfColumns<C, Dyn>,
+    {
+        let (rows, cols) = matrix.shape();
+        self.set_zeros(rows, cols);
+        // the row-major entries are the column-major entries of the transpose
+        matrix.transpose_to(&mut DMatrixViewMut::from_slice(
+            &mut self.values,
+            cols,
+            rows,
+        ));
+    }
+
+    /// A new C-order (rows × cols) float64 array of the staged entries.
+    ///
+    /// # Errors
+    /// `ArcError` if the entries do not fill the shape (a bug in the calling binding).
+    pub fn to_pyarray<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        ArrayView2::from_shape((self.rows, self.cols), &self.values)
+            .map(|view| PyArray2::from_array(py, &view))
+            .map_err(|err| layout_error(py, &err))
+    }
+}
+
 /// A new C-order (rows × cols) float64 array holding a nalgebra matrix (which is column-major).
-#[must_use]
+///
+/// # Errors
+/// As [`RowMajor::to_pyarray`].
 pub fn matrix_out<'py, R, C, S>(
     py: Python<'py>,
     matrix: &nalgebra::Matrix<f64, R, C, S>,
-) -> Bound<'py, PyArray2<f64>>
+) -> PyResult<Bound<'py, PyArray2<f64>>>
 where
     R: nalgebra::Dim,
     C: nalgebra::Dim,
     S: nalgebra::RawStorage<f64, R, C>,
+    ShapeConstraint: SameNumberOfRows<R, Dyn> + SameNumberOfColumns<C, Dyn>,
 {
-    Array2::from_shape_fn(matrix.shape(), |(i, j)| matrix[(i, j)]).into_pyarray(py)
+    let mut staged = RowMajor::default();
+    staged.stage(matrix);
+    staged.to_pyarray(py)
 }
 
 /// Appends `matrix` to `buffer` in row-major order (the layout [`batch_matrices_out`] expects).

@@ -9,13 +9,13 @@ use arc_core::algorithms::{
 use arc_core::urdf::{
     BaseKind, JointType, ParameterSelection, Robot, SelectedRegressor, UncertainParameter,
 };
-use nalgebra::{DMatrix, DVector, Vector3};
+use nalgebra::{DMatrix, Vector3};
 use numpy::{PyArray1, PyArray2, PyArray3};
 use pyo3::prelude::*;
 use pyo3::sync::MutexExt;
 use std::sync::{Mutex, MutexGuard, PoisonError};
 
-use crate::conv::{self, Batch};
+use crate::conv::{self, Batch, RowMajor, Values, Vector};
 use crate::errors::{ErrorKind, OrRaise, new_err};
 
 /// A matrix and a vector returned together: (R, p) of a frame or (Y, f0) of the regressor.
@@ -117,15 +117,6 @@ impl PyRobot {
         self.scratch(py).clone()
     }
 
-    /// A zero Y (n × p) and f0 (n) of [`Self::regressor`], sized for the selection.
-    fn regressor_buffers(&self) -> (DMatrix<f64>, DVector<f64>) {
-        let n = self.robot.ndof();
-        (
-            DMatrix::zeros(n, self.selection.names.len()),
-            DVector::zeros(n),
-        )
-    }
-
     fn with_selection(
         py: Python<'_>,
         robot: Robot,
@@ -143,10 +134,31 @@ impl PyRobot {
         })
     }
 
-    fn read(&self, py: Python<'_>, name: &str, obj: &Bound<'_, PyAny>) -> PyResult<Vec<f64>> {
+    fn read<'py>(
+        &self,
+        py: Python<'py>,
+        name: &str,
+        obj: &Bound<'py, PyAny>,
+    ) -> PyResult<Vector<'py>> {
         let v = conv::read_vector(name, obj, self.robot.ndof())?;
-        conv::ensure_finite(py, name, v.as_slice())?;
-        Ok(v.into_vec())
+        conv::ensure_finite(py, name, &v)?;
+        Ok(v)
+    }
+
+    /// Reads K length-n state vectors, each named, into `out` (in place: the hot single-state
+    /// calls move no buffers).
+    fn read_into<const K: usize>(
+        &self,
+        py: Python<'_>,
+        inputs: [(&str, &Bound<'_, PyAny>); K],
+        out: &mut [Values; K],
+    ) -> PyResult<()> {
+        let n = self.robot.ndof();
+        for ((name, obj), values) in inputs.into_iter().zip(out.iter_mut()) {
+            conv::read_vector_into(name, obj, n, values)?;
+            conv::ensure_finite(py, name, values)?;
+        }
+        Ok(())
     }
 
     fn read_rows<'py>(
@@ -325,7 +337,7 @@ impl PyRobot {
         let mut m = DMatrix::zeros(n, n);
         let done = mass_matrix_into(self.robot.model(), &mut self.scratch(py).ws, &q, &mut m);
         done.or_raise(py)?;
-        Ok(conv::matrix_out(py, &m))
+        conv::matrix_out(py, &m)
     }
 
     /// C(q, q̇), shape (n, n), with Ṁ − 2C skew-symmetric (Christoffel-consistent).
@@ -346,7 +358,7 @@ impl PyRobot {
             &mut c,
         );
         done.or_raise(py)?;
-        Ok(conv::matrix_out(py, &c))
+        conv::matrix_out(py, &c)
     }
 
     /// G(q), shape (n,).
@@ -356,7 +368,7 @@ impl PyRobot {
         q: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let q = self.read(py, "q", q)?;
-        let mut g = vec![0.0; q.len()];
+        let mut g = Values::from_elem(0.0, q.len());
         let done = gravity_into(self.robot.model(), &mut self.scratch(py).ws, &q, &mut g);
         done.or_raise(py)?;
         Ok(conv::vector_out(py, &g))
@@ -370,15 +382,16 @@ impl PyRobot {
         qd: &Bound<'py, PyAny>,
         qdd: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        let (q, qd) = (self.read(py, "q", q)?, self.read(py, "qd", qd)?);
-        let qdd = self.read(py, "qdd", qdd)?;
-        let mut tau = vec![0.0; q.len()];
+        let mut x: [Values; 3] = Default::default();
+        self.read_into(py, [("q", q), ("qd", qd), ("qdd", qdd)], &mut x)?;
+        let [q, qd, qdd] = &x;
+        let mut tau = Values::from_elem(0.0, q.len());
         let done = rnea_into(
             self.robot.model(),
             &mut self.scratch(py).ws,
-            &q,
-            &qd,
-            &qdd,
+            q,
+            qd,
+            qdd,
             &mut tau,
         );
         done.or_raise(py)?;
@@ -395,15 +408,16 @@ impl PyRobot {
         qd: &Bound<'py, PyAny>,
         tau: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        let (q, qd) = (self.read(py, "q", q)?, self.read(py, "qd", qd)?);
-        let tau = self.read(py, "tau", tau)?;
-        let mut qdd = vec![0.0; q.len()];
+        let mut x: [Values; 3] = Default::default();
+        self.read_into(py, [("q", q), ("qd", qd), ("tau", tau)], &mut x)?;
+        let [q, qd, tau] = &x;
+        let mut qdd = Values::from_elem(0.0, q.len());
         let done = forward_dynamics_into(
             self.robot.model(),
             &mut self.scratch(py).ws,
-            &q,
-            &qd,
-            &tau,
+            q,
+            qd,
+            tau,
             &mut qdd,
         );
         done.or_raise(py)?;
@@ -425,7 +439,10 @@ impl PyRobot {
             .robot
             .frame_placement(&mut self.scratch(py).ws, &q, frame);
         let (r, p) = placement.or_raise(py)?;
-        Ok((conv::matrix_out(py, &r), conv::vector_out(py, p.as_slice())))
+        Ok((
+            conv::matrix_out(py, &r)?,
+            conv::vector_out(py, p.as_slice()),
+        ))
     }
 
     /// The frame origin's world position p (3,; m) at q.
@@ -462,7 +479,7 @@ impl PyRobot {
             .robot
             .frame_jacobian_into(&mut self.scratch(py).ws, &q, frame, &mut jac);
         done.or_raise(py)?;
-        Ok(conv::matrix_out(py, &jac))
+        conv::matrix_out(py, &jac)
     }
 
     /// The Slotine–Li regressor of the chosen parameters: (Y, f0) with Y shape (n, p) and f0
@@ -475,28 +492,30 @@ impl PyRobot {
         qdr: &Bound<'py, PyAny>,
         qddr: &Bound<'py, PyAny>,
     ) -> PyResult<MatrixAndVector<'py>> {
-        let (q, qd) = (self.read(py, "q", q)?, self.read(py, "qd", qd)?);
-        let (qdr, qddr) = (self.read(py, "qdr", qdr)?, self.read(py, "qddr", qddr)?);
-        let (mut y, mut f0) = self.regressor_buffers();
+        let mut x: [Values; 4] = Default::default();
+        let inputs = [("q", q), ("qd", qd), ("qdr", qdr), ("qddr", qddr)];
+        self.read_into(py, inputs, &mut x)?;
+        let [q, qd, qdr, qddr] = &x;
+        let n = self.robot.ndof();
+        let (mut y, mut f0) = (RowMajor::default(), Values::new());
+        y.set_zeros(n, self.nparams());
+        f0.resize(n, 0.0);
         let done = {
             let mut guard = self.scratch(py);
             let st = &mut *guard;
-            st.regressor.regressor_into(
+            st.regressor.regressor_rows_into(
                 self.robot.model(),
                 &mut st.ws,
-                &q,
-                &qd,
-                &qdr,
-                &qddr,
-                &mut y,
+                q,
+                qd,
+                qdr,
+                qddr,
+                y.as_mut_slice(),
                 &mut f0,
             )
         };
         done.or_raise(py)?;
-        Ok((
-            conv::matrix_out(py, &y),
-            conv::vector_out(py, f0.as_slice()),
-        ))
+        Ok((y.to_pyarray(py)?, conv::vector_out(py, &f0)))
     }
 
     /// M(q) for each row: shape (N, n, n).

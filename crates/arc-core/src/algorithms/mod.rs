@@ -33,7 +33,9 @@ pub use points::{
     body_angular_velocity_world, body_rotation_world, point_jacobian_into, point_position,
     point_velocity,
 };
-pub use projected_regressor::{RegressorPlan, projected_regressor_into};
+pub use projected_regressor::{
+    RegressorPlan, projected_regressor_into, projected_regressor_rows_into,
+};
 pub use regressor::{full_regressor_into, grouped_regressor_into};
 pub use rnea::{gravity_into, rnea, rnea_into};
 pub use slotine_li::slotine_li_into;

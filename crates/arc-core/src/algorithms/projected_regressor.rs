@@ -63,6 +63,9 @@ pub struct RegressorPlan {
     nbodies: usize,
     nparams: usize,
     bodies: Vec<BodyTerms>,
+    /// The bodies whose joint is a strict ancestor of a planned body: the only world
+    /// subspaces s_j the pairs read (j = i uses the joint's own axis), in body order.
+    ancestors: Vec<usize>,
     row_entries: Vec<RowEntry>,
     force_terms: Vec<(Inertia, Target)>,
 }
@@ -83,6 +86,7 @@ impl RegressorPlan {
             nbodies,
             nparams: p,
             bodies: Vec::new(),
+            ancestors: Vec::new(),
             row_entries: Vec::new(),
             force_terms: Vec::new(),
         };
@@ -127,6 +131,15 @@ impl RegressorPlan {
                 });
             }
         }
+        let mut is_ancestor = vec![false; nbodies];
+        for terms in &plan.bodies {
+            let mut j = terms.body;
+            while let Some(parent) = model.parents[j] {
+                is_ancestor[parent] = true;
+                j = parent;
+            }
+        }
+        plan.ancestors = (0..nbodies).filter(|&j| is_ancestor[j]).collect();
         plan
     }
 
@@ -171,18 +184,87 @@ pub fn projected_regressor_into(
     y: &mut DMatrix<f64>,
     f0: &mut DVector<f64>,
 ) -> Result<(), DynamicsError> {
-    let n = model.ndof();
+    validate::output_shape("regressor", y, model.ndof(), plan.nparams)?;
+    let states = [q, qd, qd_r, qdd_r];
+    regressor_in::<ColumnMajor>(model, ws, plan, states, y.as_mut_slice(), f0.as_mut_slice())
+}
+
+/// [`projected_regressor_into`] with Y written row-major into `y_rows` (n · p values, entry
+/// (j, c) at j · p + c: the layout of a C-order array) and f0 into `f0` (n values).
+///
+/// # Errors
+/// As [`projected_regressor_into`].
+#[allow(
+    clippy::too_many_arguments,
+    reason = "the four state vectors of the Slotine–Li regressor and two outputs"
+)]
+pub fn projected_regressor_rows_into(
+    model: &Model,
+    ws: &mut Workspace,
+    plan: &RegressorPlan,
+    q: &[f64],
+    qd: &[f64],
+    qd_r: &[f64],
+    qdd_r: &[f64],
+    y_rows: &mut [f64],
+    f0: &mut [f64],
+) -> Result<(), DynamicsError> {
+    validate::output_len(
+        "regressor (row-major)",
+        y_rows.len(),
+        model.ndof() * plan.nparams,
+    )?;
+    regressor_in::<RowMajor>(model, ws, plan, [q, qd, qd_r, qdd_r], y_rows, f0)
+}
+
+/// Where entry (row j, column c) of the n × p matrix Y lives in its buffer.
+trait Layout {
+    fn at(n: usize, p: usize, j: usize, c: usize) -> usize;
+}
+
+/// nalgebra's layout: column c is entries c · n .. (c + 1) · n.
+struct ColumnMajor;
+
+impl Layout for ColumnMajor {
+    #[inline]
+    fn at(n: usize, _p: usize, j: usize, c: usize) -> usize {
+        c * n + j
+    }
+}
+
+/// A C-order array's layout: row j is entries j · p .. (j + 1) · p.
+struct RowMajor;
+
+impl Layout for RowMajor {
+    #[inline]
+    fn at(_n: usize, p: usize, j: usize, c: usize) -> usize {
+        j * p + c
+    }
+}
+
+/// The pair-by-pair evaluation (see the module doc) into a Y buffer of layout `L` whose length
+/// the caller has checked; `states` = (q, q̇, q̇_r, q̈_r).
+fn regressor_in<L: Layout>(
+    model: &Model,
+    ws: &mut Workspace,
+    plan: &RegressorPlan,
+    states: [&[f64]; 4],
+    y: &mut [f64],
+    f0: &mut [f64],
+) -> Result<(), DynamicsError> {
+    let [q, qd, qd_r, qdd_r] = states;
+    let (n, p) = (model.ndof(), plan.nparams);
     validate::workspace(ws.nbodies, n)?;
     validate::output_len("plan bodies", plan.nbodies, n)?;
     validate::vectors(n, &[("q", q), ("qd", qd), ("qd_r", qd_r), ("qdd_r", qdd_r)])?;
-    validate::output_shape("regressor", y, n, plan.nparams)?;
     validate::output_len("f0", f0.len(), n)?;
-    // forward pass: actual and reference velocities, reference accelerations; world subspaces
+    // forward pass: actual and reference velocities, reference accelerations; the world
+    // subspaces of the ancestor joints
     kinematics_with_base_unchecked(model, ws, q);
     forward_pass(model, ws, qd, Reference::Rates(qd_r), qdd_r, true);
-    world::motion_subspaces(model, ws);
-    let y = y.as_mut_slice();
-    let f0 = f0.as_mut_slice();
+    for &j in &plan.ancestors {
+        world::motion_subspace(model, ws, j);
+    }
     // zeroed in pieces of at most 2 KiB: glibc's memset then stores whole vector registers,
     // above that it switches to `rep stosb`, which instruction counts charge byte by byte
     for piece in y.chunks_mut(ZEROING_PIECE) {
@@ -204,33 +286,37 @@ pub fn projected_regressor_into(
         );
         let mut j = i;
         loop {
-            // joint j's motion in body i's coordinates (a prismatic joint's has no angular part)
-            let s = &ws.s_world[j];
-            let m = &match model.joints[j].kind {
-                JointKind::Prismatic => Motion::new(Vector3::zeros(), x_base.rot * s.lin),
-                JointKind::Revolute => x_base.apply_motion(s),
+            // joint j's motion in body i's coordinates: the joint's own axis when j = i (a
+            // prismatic joint's has no angular part)
+            let m = &if j == i {
+                model.joints[i].motion(1.0)
+            } else {
+                let s = &ws.s_world[j];
+                match model.joints[j].kind {
+                    JointKind::Prismatic => Motion::new(Vector3::zeros(), x_base.rot * s.lin),
+                    JointKind::Revolute => x_base.apply_motion(s),
+                }
             };
             if let Some(k) = &k {
                 let row = k.row(m);
                 if let Some(c) = terms.block {
-                    let block = &mut y[c * n..(c + PARAMS_PER_BODY) * n];
-                    for (column, value) in block.chunks_exact_mut(n).zip(row) {
-                        column[j] = value;
+                    for (offset, value) in row.into_iter().enumerate() {
+                        y[L::at(n, p, j, c + offset)] = value;
                     }
                 }
                 for e in rows {
-                    y[e.column * n + j] += e.weight * row[e.param];
+                    y[L::at(n, p, j, e.column)] += e.weight * row[e.param];
                 }
             }
             for ((_, target), f) in force_terms.iter().zip(&ws.f_cols) {
                 let value = m.dot(f);
                 match *target {
-                    Target::Column(c) => y[c * n + j] += value,
+                    Target::Column(c) => y[L::at(n, p, j, c)] += value,
                     Target::Offset => f0[j] += value,
                 }
             }
             match model.parents[j] {
-                Some(p) => j = p,
+                Some(parent) => j = parent,
                 None => break,
             }
         }

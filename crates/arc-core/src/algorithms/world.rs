@@ -8,8 +8,14 @@ use crate::{Model, Workspace};
 /// Fills `ws.s_world` from `ws.x_base`.
 pub(crate) fn motion_subspaces(model: &Model, ws: &mut Workspace) {
     for i in 0..model.nbodies() {
-        ws.s_world[i] = ws.x_base[i].inverse_apply_motion(&model.joints[i].motion(1.0));
+        motion_subspace(model, ws, i);
     }
+}
+
+/// Fills `ws.s_world[i]` from `ws.x_base[i]`.
+#[inline]
+pub(crate) fn motion_subspace(model: &Model, ws: &mut Workspace, i: usize) {
+    ws.s_world[i] = ws.x_base[i].inverse_apply_motion(&model.joints[i].motion(1.0));
 }
 
 /// Fills `ws.v_world` from `ws.s_world` and the rates q̇.

@@ -9,7 +9,7 @@
 use nalgebra::{DMatrix, DVector};
 
 use super::parameters::ParameterSelection;
-use crate::algorithms::{RegressorPlan, projected_regressor_into};
+use crate::algorithms::{RegressorPlan, projected_regressor_into, projected_regressor_rows_into};
 use crate::{DynamicsError, Model, Workspace};
 
 /// A selection's regressor: the non-zero structure of its P and π₀.
@@ -56,6 +56,29 @@ impl SelectedRegressor {
         projected_regressor_into(model, ws, &self.plan, q, qd, qd_r, qdd_r, y, f0)
     }
 
+    /// [`Self::regressor_into`] with Y written row-major into `y_rows` (n · p values, the
+    /// layout of a C-order (n, p) array) and f0 into `f0` (n values).
+    ///
+    /// # Errors
+    /// As [`Self::regressor_into`].
+    #[allow(
+        clippy::too_many_arguments,
+        reason = "the four state vectors of the Slotine–Li regressor and two outputs"
+    )]
+    pub fn regressor_rows_into(
+        &mut self,
+        model: &Model,
+        ws: &mut Workspace,
+        q: &[f64],
+        qd: &[f64],
+        qd_r: &[f64],
+        qdd_r: &[f64],
+        y_rows: &mut [f64],
+        f0: &mut [f64],
+    ) -> Result<(), DynamicsError> {
+        projected_regressor_rows_into(model, ws, &self.plan, q, qd, qd_r, qdd_r, y_rows, f0)
+    }
+
     /// Y (N × n × p, row-major) and f0 (N × n) for each row of (q, q̇, q̇_r, q̈_r) (N × n).
     ///
     /// # Errors
@@ -94,27 +117,18 @@ impl SelectedRegressor {
                 got: format!("({} values, {} values)", y_out.len(), f0_out.len()),
             });
         }
-        let mut y = DMatrix::zeros(n, p);
-        let mut f0 = DVector::zeros(n);
         for r in 0..rows {
             let s = r * n..(r + 1) * n;
-            self.regressor_into(
+            self.regressor_rows_into(
                 model,
                 ws,
                 &q[s.clone()],
                 &qd[s.clone()],
                 &qd_r[s.clone()],
                 &qdd_r[s.clone()],
-                &mut y,
-                &mut f0,
+                &mut y_out[r * n * p..(r + 1) * n * p],
+                &mut f0_out[s],
             )?;
-            let block = &mut y_out[r * n * p..(r + 1) * n * p];
-            for (i, row) in block.chunks_exact_mut(p.max(1)).enumerate().take(n) {
-                for (c, v) in row.iter_mut().enumerate() {
-                    *v = y[(i, c)];
-                }
-            }
-            f0_out[s].copy_from_slice(f0.as_slice());
         }
         Ok(())
     }
