@@ -49,18 +49,18 @@ pub(crate) fn forward_pass(
             None => (Motion::zero(), up.apply_motion(x_up, &a_base)),
         };
         let v = joint.add_motion(v, qd[i]);
-        let (w, qd_r_i) = match reference {
-            Reference::Actual => (v, qd[i]),
+        let qd_r_i = match reference {
+            Reference::Actual => qd[i],
             Reference::Rates(qd_r) => {
                 let w = match parent {
                     Some(p) => up.apply_motion(x_up, &ws.w[p]),
                     None => Motion::zero(),
                 };
-                (joint.add_motion(w, qd_r[i]), qd_r[i])
+                ws.w[i] = joint.add_motion(w, qd_r[i]);
+                qd_r[i]
             }
         };
         ws.v[i] = v;
-        ws.w[i] = w;
         ws.a[i] = joint.add_motion(a, qdd_r[i]) + joint.velocity_cross_motion(&v, qd_r_i);
     }
 }
