@@ -382,9 +382,9 @@ impl PyRobot {
         qd: &Bound<'py, PyAny>,
         qdd: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        let mut x: [Values; 3] = Default::default();
-        self.read_into(py, [("q", q), ("qd", qd), ("qdd", qdd)], &mut x)?;
-        let [q, qd, qdd] = &x;
+        let mut states: [Values; 3] = Default::default();
+        self.read_into(py, [("q", q), ("qd", qd), ("qdd", qdd)], &mut states)?;
+        let [q, qd, qdd] = &states;
         let mut tau = Values::from_elem(0.0, q.len());
         let done = rnea_into(
             self.robot.model(),
@@ -408,9 +408,9 @@ impl PyRobot {
         qd: &Bound<'py, PyAny>,
         tau: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        let mut x: [Values; 3] = Default::default();
-        self.read_into(py, [("q", q), ("qd", qd), ("tau", tau)], &mut x)?;
-        let [q, qd, tau] = &x;
+        let mut states: [Values; 3] = Default::default();
+        self.read_into(py, [("q", q), ("qd", qd), ("tau", tau)], &mut states)?;
+        let [q, qd, tau] = &states;
         let mut qdd = Values::from_elem(0.0, q.len());
         let done = forward_dynamics_into(
             self.robot.model(),
@@ -492,10 +492,10 @@ impl PyRobot {
         qdr: &Bound<'py, PyAny>,
         qddr: &Bound<'py, PyAny>,
     ) -> PyResult<MatrixAndVector<'py>> {
-        let mut x: [Values; 4] = Default::default();
+        let mut states: [Values; 4] = Default::default();
         let inputs = [("q", q), ("qd", qd), ("qdr", qdr), ("qddr", qddr)];
-        self.read_into(py, inputs, &mut x)?;
-        let [q, qd, qdr, qddr] = &x;
+        self.read_into(py, inputs, &mut states)?;
+        let [q, qd, qdr, qddr] = &states;
         let n = self.robot.ndof();
         let (mut y, mut f0) = (RowMajor::default(), Values::new());
         y.set_zeros(n, self.nparams());
