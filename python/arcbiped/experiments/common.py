@@ -105,6 +105,18 @@ class ExperimentConfig:
         plant: Plant = "rapier" if self.plant == "rapier" else "biped-dyn"
         return run_all(setups, label, plant=plant, rapier_dt=self.rapier_dt)
 
+    def run_refined(
+        self, setups: Sequence[SimulationSetup], label: str
+    ) -> tuple[list[SimulationResult], list[SimulationResult]]:
+        """Runs ``setups`` and each once more refined (a tenth of the RADAU5 or DOPRI5
+        tolerance, half the RK4 step on biped-dyn; half of ``rapier_dt`` on rapier), all in one
+        parallel batch on biped-dyn. Returns the results and the refined results, in order."""
+        if self.plant == "rapier":
+            finer = dataclasses.replace(self, rapier_dt=self.rapier_dt / 2)
+            return self.run(setups, label), finer.run(setups, f"{label} (refined)")
+        results = self.run([*setups, *(refined(s) for s in setups)], label)
+        return results[: len(setups)], results[len(setups) :]
+
     def run_checked(
         self, setups: Sequence[SimulationSetup], check: SimulationSetup, label: str
     ) -> tuple[list[SimulationResult], SimulationResult | None]:

@@ -18,7 +18,14 @@ from typing import Any
 import numpy as np
 
 from arcbiped.config import Sampled, SimulationSetup, paper_setup
-from arcbiped.experiments.common import ExperimentConfig, metrics_record, write_json, write_text
+from arcbiped.experiments.common import (
+    CONVERGENCE_TOLERANCE,
+    ExperimentConfig,
+    convergence_report,
+    metrics_record,
+    write_json,
+    write_text,
+)
 from arcbiped.plotting import save_figure
 from arcbiped.plotting.rates import RateSeries, rates_figure
 from arcbiped.simulation import SimulationResult
@@ -27,6 +34,7 @@ __all__ = [
     "RATE_METRICS",
     "RatesConfig",
     "digital_setup",
+    "rate_convergence",
     "rate_metrics",
     "run_rates",
 ]
@@ -51,10 +59,10 @@ class RatesConfig(ExperimentConfig):
     """The rate study: base setup (the paper's), steps (50), rates, cases and κ."""
 
     steps: int = 50
-    #: No convergence re-runs (a 10 kHz run at a tenth of the tolerance takes minutes); each
-    #: run states its integrator. An outcome at the edge of stability can change with the
-    #: tolerance (docs/model.md §4.6, "Outcomes at the edge of stability").
-    convergence_check: bool = False
+    #: Re-run every run at a tenth of the tolerance and mark each row converged or not: an
+    #: outcome at the edge of stability can change with the tolerance (docs/model.md §4.6,
+    #: "Outcomes at the edge of stability"). Doubles the study's cost.
+    convergence_check: bool = True
     #: Sample rates (Hz).
     rates: tuple[float, ...] = (250.0, 500.0, 1000.0, 2000.0, 5000.0, 10000.0)
     #: The baselines run with the explicit hold (ARC is always run).
@@ -127,6 +135,44 @@ def rate_metrics(result: SimulationResult) -> dict[str, Any]:
     }
 
 
+def rate_convergence(base: SimulationResult, finer: SimulationResult) -> dict[str, Any]:
+    """How one run of the study changes when its integrator is refined.
+
+    ``same_outcome``: the same outcome after the same number of steps. ``converged``: that,
+    and for a completed run also impact times, step-end errors, peak torque and estimate within
+    ``CONVERGENCE_TOLERANCE`` (a failed run reports only its outcome and steps; what a diverging
+    run's torque reached before it failed is not a result). ``max_change`` is the largest
+    absolute change and ``max_change_metric`` its metric."""
+    report = convergence_report(base, finer)
+    changes = {k: v for k, v in report["max_change"].items() if v is not None}
+    metric, worst = max(changes.items(), key=lambda kv: kv[1], default=(None, 0.0))
+    worst = float(worst)  # impact times are numpy floats
+    same = bool(report["same_outcome"])
+    completed = base.outcome.kind == "completed"
+    return {
+        "refined_integrator": report["refined_integrator"],
+        "same_outcome": same,
+        "converged": same and (not completed or worst <= CONVERGENCE_TOLERANCE),
+        "refined_outcome": finer.outcome.kind,
+        "refined_steps_completed": int(finer.metrics["steps_completed"]),
+        "max_change": _finite(worst),
+        "max_change_metric": metric,
+    }
+
+
+def _convergence_cell(rec: dict[str, Any]) -> str:
+    c = rec["convergence"]
+    if not c["same_outcome"]:
+        return f"**{c['refined_outcome']} after {c['refined_steps_completed']} steps**"
+    if rec["outcome"] != "completed":
+        return "same outcome"
+    if c["converged"]:
+        return "converged"
+    change = c["max_change"]
+    moved = "diverges" if change is None else f"moves {change:.1g}"
+    return f"**{c['max_change_metric']} {moved}**"
+
+
 def _fmt(v: Any) -> str:
     if v is None:
         return "–"
@@ -135,8 +181,18 @@ def _fmt(v: Any) -> str:
     return str(v)
 
 
+def _runs(doc: dict[str, Any]) -> list[tuple[str, str, dict[str, Any]]]:
+    """(controller, rate, record) of every run of a study document, continuous time first."""
+    rows = [(case, "continuous", rec) for case, rec in doc["continuous"].items()]
+    rows += [
+        (label, rate, rec) for label, runs in doc["series"].items() for rate, rec in runs.items()
+    ]
+    return rows
+
+
 def rates_markdown(doc: dict[str, Any]) -> str:
-    """The study's table: one row per run, continuous time first."""
+    """The study's table: one row per run, continuous time first; with the convergence re-runs,
+    a last column says how each run changes at a tenth of the tolerance."""
     cols = [
         ("outcome", "outcome"),
         ("steps", "steps_completed"),
@@ -146,18 +202,53 @@ def rates_markdown(doc: dict[str, Any]) -> str:
         ("chattering (N·m/s)", "chattering"),
         ("‖β̂_π−β‖ end (kg)", "beta_error"),
     ]
+    rows = _runs(doc)
+    checked = all("convergence" in rec for *_, rec in rows)
+    headers = [c for c, _ in cols] + (["at a tenth of the tolerance"] if checked else [])
     lines = [
-        "| controller | rate (Hz) | " + " | ".join(c for c, _ in cols) + " |",
-        "|---|---|" + "---|" * len(cols),
+        "| controller | rate (Hz) | " + " | ".join(headers) + " |",
+        "|---|---|" + "---|" * len(headers),
     ]
-    for case, rec in doc["continuous"].items():
-        lines.append(f"| {case} | continuous | " + " | ".join(_fmt(rec[k]) for _, k in cols) + " |")
-    for label, runs in doc["series"].items():
-        for rate, rec in runs.items():
-            lines.append(
-                f"| {label} | {rate} | " + " | ".join(_fmt(rec[k]) for _, k in cols) + " |"
-            )
+    for label, rate, rec in rows:
+        cells = [_fmt(rec[k]) for _, k in cols] + ([_convergence_cell(rec)] if checked else [])
+        lines.append(f"| {label} | {rate} | " + " | ".join(cells) + " |")
     return "\n".join(lines) + "\n"
+
+
+def convergence_markdown(doc: dict[str, Any]) -> str:
+    """What the convergence re-runs found: the integrators, how many completed runs converged,
+    the runs whose outcome changes and the completed runs whose metrics move."""
+    rows = [
+        (f"{label} in continuous time" if rate == "continuous" else f"{label} at {rate} Hz", rec)
+        for label, rate, rec in _runs(doc)
+    ]
+    if not rows or not all("convergence" in rec for *_, rec in rows):
+        return "No convergence re-runs (`experiment.convergence_check = false`).\n"
+    first = rows[0][1]
+    completed = [(run, rec) for run, rec in rows if rec["outcome"] == "completed"]
+    changed = [
+        f"{run} ({rec['outcome']} after {rec['steps_completed']} steps, refined: "
+        f"{rec['convergence']['refined_outcome']} after "
+        f"{rec['convergence']['refined_steps_completed']})"
+        for run, rec in rows
+        if not rec["convergence"]["same_outcome"]
+    ]
+    moved = [
+        f"{run} ({_convergence_cell(rec).strip('*')})"
+        for run, rec in completed
+        if rec["convergence"]["same_outcome"] and not rec["convergence"]["converged"]
+    ]
+    converged = sum(rec["convergence"]["converged"] for _, rec in completed)
+    return (
+        f"Every run was repeated with {first['convergence']['refined_integrator']} (the runs: "
+        f"{first['integrator']}): {converged} of {len(completed)} completed runs converged "
+        f"(impact times, step-end errors, peak torque and estimate within "
+        f"{CONVERGENCE_TOLERANCE:g}). The outcome changes for "
+        + ("; ".join(changed) if changed else "no run")
+        + ". Completed, but the metrics move: "
+        + ("; ".join(moved) if moved else "none")
+        + ". An outcome that changes is marginal, not a result.\n"
+    )
 
 
 def targets_markdown(doc: dict[str, Any], label: str, rates: tuple[str, ...]) -> str:
@@ -202,15 +293,21 @@ def run_rates(out: str | os.PathLike[str], config: RatesConfig | None = None) ->
         for rate in cfg.rates:
             setups.append(digital_setup(_with_case(base, case), rate, disc, kappa))
             keys.append((label, f"{rate:g}"))
-    results = cfg.run(setups, "rates")
+    if cfg.convergence_check:
+        results, finer = cfg.run_refined(setups, "rates")
+    else:
+        results, finer = cfg.run(setups, "rates"), []
+    records = [rate_metrics(r) for r in results]
+    for rec, r, f in zip(records, results, finer, strict=False):
+        rec["convergence"] = rate_convergence(r, f)
     doc: dict[str, Any] = {
         "experiment": "rates",
         "steps": cfg.steps,
-        "continuous": {c: rate_metrics(r) for c, r in zip(cases, results, strict=False)},
+        "continuous": dict(zip(cases, records, strict=False)),
         "series": {label: {} for label in variants},
     }
-    for (label, rate_key), r in zip(keys, results[len(cases) :], strict=True):
-        doc["series"][label][rate_key] = rate_metrics(r)
+    for (label, rate_key), rec in zip(keys, records[len(cases) :], strict=True):
+        doc["series"][label][rate_key] = rec
     series = [
         RateSeries(
             label=label,
@@ -234,6 +331,8 @@ def run_rates(out: str | os.PathLike[str], config: RatesConfig | None = None) ->
     text = (
         f"# Sampled controllers, {cfg.steps} steps\n\n"
         + rates_markdown(doc)
+        + "\n"
+        + convergence_markdown(doc)
         + "\n"
         + targets_markdown(doc, kappa_label, ("500", "1000"))
     )
@@ -259,9 +358,12 @@ estimate (κ = 1) and with the lighter prediction model κ β̂_π, and the base
 explicit hold, against each case in continuous time ("continuous"). Columns: the largest
 step-end ‖e‖∞ over steps 4–{steps}, peak and RMS torque after step 1, the chattering index (total
 variation of u per second on the 1 ms rows, summed over joints), ‖β̂_π − β‖ at the end; "–"
-where the run failed.
+where the run failed. The last column: the run repeated at a tenth of the tolerance
+("converged"; "same outcome": a failed run fails the same way after as many steps; otherwise
+what changes).
 
 {rates_markdown(doc)}
+{convergence_markdown(doc)}
 {targets_markdown(doc, kappa, ("500", "1000"))}
 Completed {steps} steps: explicit hold at {completed("ARC explicit ZOH")}; implicit with the
 controller's own model at {completed("ARC implicit, own model (κ = 1)")}; {kappa} at
