@@ -61,8 +61,8 @@ def test_a_run_converges_and_a_changed_outcome_is_flagged() -> None:
     assert same["converged"], same
     json.dumps(same, allow_nan=False)  # plain JSON values (metrics.json)
     assert same["refined_integrator"] != base.integrator
-    assert same["max_change"] is not None
-    assert same["max_change"] <= 1e-6
+    assert same["largest_change"] is not None
+    assert same["largest_change"] <= 1e-6
     # a "refined" run that ends otherwise (the explicit hold scuffs at 2 kHz) is not converged
     explicit = digital_setup(paper_setup("arc").with_steps(1), 2000.0, "zoh_explicit")
     failed = simulate(explicit)
@@ -74,6 +74,7 @@ def test_a_run_converges_and_a_changed_outcome_is_flagged() -> None:
     again = rate_convergence(failed, simulate(refined(explicit)))
     assert again["same_outcome"], again
     assert again["converged"]
+    assert again["largest_change"] is None  # a failed run's metrics are not compared
     doc = {
         "continuous": {"arc": {**rate_metrics(base), "convergence": same}},
         "series": {
@@ -82,7 +83,7 @@ def test_a_run_converges_and_a_changed_outcome_is_flagged() -> None:
         },
     }
     lines = rates_markdown(doc).splitlines()
-    assert lines[0].endswith("| at a tenth of the tolerance |")
+    assert lines[0].endswith("| refined run |")
     assert lines[2].startswith("| arc | continuous |")
     assert lines[2].endswith("| converged |")
     assert lines[3].endswith(f"| **{failed.outcome.kind} after 0 steps** |")
@@ -109,7 +110,7 @@ def test_the_convergence_record_is_plain_json_when_numpy_floats_move_most(
     monkeypatch.setattr(rates, "convergence_report", lambda *_: report)
     record = rate_convergence(base, base)
     assert record["converged"] is True
-    assert record["max_change_metric"] == "impact_times"
+    assert record["largest_change_metric"] == "impact_times"
     json.dumps(record, allow_nan=False)
 
 
@@ -128,7 +129,7 @@ def test_rates_command_writes_its_files(tmp_path: Path) -> None:
     assert all("convergence" in rec for rec in doc["continuous"].values())
     text = (out / "metrics.md").read_text()
     assert "| ARC explicit ZOH | 2000 |" in text
-    assert "at a tenth of the tolerance" in text
+    assert "| refined run |" in text
 
 
 def test_run_rates_config_is_reloadable(tmp_path: Path) -> None:

@@ -26,7 +26,18 @@ LAYOUTS: dict[str, Layout] = {
     "reversed view": lambda x: x[::-1].copy()[::-1],
     "list": lambda x: x.tolist(),
     "float32": lambda x: x.astype(np.float32),
+    "misaligned": lambda x: misaligned(x),
 }
+
+
+def misaligned(x: np.ndarray) -> np.ndarray:
+    """``x`` as a float64 view one byte off its alignment (converted, never read in place)."""
+    out = np.frombuffer(
+        b"\0" + np.ascontiguousarray(x, dtype=np.float64).tobytes(), np.float64, offset=1
+    )
+    out = out.reshape(x.shape)
+    assert not out.flags.aligned
+    return out
 
 
 def states(n: int) -> tuple[np.ndarray, ...]:
@@ -56,6 +67,15 @@ def test_every_layout_gives_the_batched_result(n: int, layout: str) -> None:
     assert f0.shape == (n,)
     np.testing.assert_array_equal(y, y_rows[0])
     np.testing.assert_array_equal(f0, f0_rows[0])
+
+
+def test_a_misaligned_batch_gives_the_aligned_result() -> None:
+    robot = arcbiped.Robot.from_urdf(chain_urdf(3))
+    rows = [np.stack([x, -x]) for x in states(3)]
+    expected = robot.regressor_batch(*rows)
+    got = robot.regressor_batch(*(misaligned(x) for x in rows))
+    for e, g in zip(expected, got, strict=True):
+        np.testing.assert_array_equal(g, e)
 
 
 @pytest.mark.parametrize("n", SIZES)

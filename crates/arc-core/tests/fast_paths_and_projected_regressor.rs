@@ -196,6 +196,45 @@ fn projected_regressor_equals_full_regressor_times_p() {
 }
 
 #[test]
+fn a_plan_for_a_tree_of_the_same_size_with_other_parents_is_rejected() {
+    let mut r = rng(8);
+    let mut build = |parents: [Option<usize>; 3]| {
+        let mut b = ModelBuilder::new();
+        for (i, parent) in parents.into_iter().enumerate() {
+            let joint = Joint::revolute(axis(&mut r));
+            b.add_body(
+                &format!("b{i}"),
+                parent,
+                joint,
+                transform(&mut r),
+                inertia(&mut r),
+            );
+        }
+        b.build().expect("valid tree")
+    };
+    let chain = build([None, Some(0), Some(1)]);
+    let star = build([None, Some(0), Some(0)]);
+    let grouping = mixed_grouping(&chain, &mut rng(9));
+    let plan = RegressorPlan::new(&chain, &grouping);
+    let mut ws = Workspace::new(&star);
+    let zeros = vec![0.0; 3];
+    let mut y = DMatrix::zeros(3, grouping.nparams());
+    let mut f0 = DVector::zeros(3);
+    let result = projected_regressor_into(
+        &star, &mut ws, &plan, &zeros, &zeros, &zeros, &zeros, &mut y, &mut f0,
+    );
+    assert!(
+        result.is_err(),
+        "a plan built for a chain must not evaluate a star of as many bodies"
+    );
+    let mut ws = Workspace::new(&chain);
+    let same = projected_regressor_into(
+        &chain, &mut ws, &plan, &zeros, &zeros, &zeros, &zeros, &mut y, &mut f0,
+    );
+    assert!(same.is_ok(), "{same:?}");
+}
+
+#[test]
 fn a_plan_for_another_tree_is_rejected() {
     let mut r = rng(7);
     let model = translation_tree(&mut r, 4);

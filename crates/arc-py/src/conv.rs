@@ -14,9 +14,11 @@
 //! written row-major in place, e.g. by the core's row-major regressor), [`matrix_out`] (n × p
 //! from a nalgebra matrix), [`batch_vectors_out`] (N × n) and [`batch_matrices_out`]
 //! (N × n × p) from row-major buffers. The hot single-state calls (`Robot.inverse_dynamics`,
-//! `forward_dynamics`, `regressor`) keep inputs and results in inline buffers ([`Values`],
-//! [`RowMajor`]; larger ones spill to the heap), so that numpy's output arrays are their only
-//! allocations (docs/urdf.md, "The bindings' per-call cost").
+//! `forward_dynamics`, `regressor`) keep inputs and results in inline buffers ([`Values`] up
+//! to [`INLINE_VECTOR`] entries, [`RowMajor`] up to [`INLINE_MATRIX`]; larger ones spill to
+//! the heap), so that for small robots numpy's output arrays are their only allocations
+//! (docs/urdf.md, "The bindings' per-call cost"). Misaligned float64 arrays (a numpy view at an
+//! odd byte offset) are converted, never read in place.
 
 use std::ops::Deref;
 
@@ -199,7 +201,8 @@ fn convert<'py>(
     if !shape_ok(array.shape()) {
         return Err(shape_error(py, name, expected, array.shape()));
     }
-    if kind == b'f' && dtype.is_equiv_to(&numpy::dtype::<f64>(py)) {
+    // a misaligned float64 array is copied too: its entries cannot be referenced in place
+    if kind == b'f' && dtype.is_equiv_to(&numpy::dtype::<f64>(py)) && array.is_aligned() {
         return Ok(array);
     }
     let float64 = numpy::dtype::<f64>(py);
@@ -218,7 +221,7 @@ pub fn read_vector<'py>(name: &str, obj: &Bound<'py, PyAny>, n: usize) -> PyResu
     let source = obj
         .cast::<PyArray1<f64>>()
         .ok()
-        .filter(|array| array.is_c_contiguous())
+        .filter(|array| array.is_c_contiguous() && array.is_aligned())
         .cloned();
     Ok(Vector { values, source })
 }
@@ -226,9 +229,9 @@ pub fn read_vector<'py>(name: &str, obj: &Bound<'py, PyAny>, n: usize) -> PyResu
 /// Reads a length-`n` float64 vector named `name` from any array-like into `out` (replacing
 /// its entries).
 ///
-/// Fast path: a float64 ndarray of shape (n,) (any strides), copied entry by entry: neither a
-/// numpy borrow nor a heap buffer. Otherwise the input is converted once (lists, float32,
-/// integers, byte-swapped arrays).
+/// Fast path: an aligned float64 ndarray of shape (n,) (any strides), copied entry by entry:
+/// neither a numpy borrow nor a heap buffer. Otherwise the input is converted once (lists,
+/// float32, integers, byte-swapped or misaligned arrays).
 ///
 /// # Errors
 /// `ShapeError` if the shape is not (n,); `TypeMismatchError` for non-numeric data.
@@ -239,7 +242,7 @@ pub fn read_vector_into(
     out: &mut Values,
 ) -> PyResult<()> {
     out.clear();
-    if let Ok(array) = obj.cast::<PyArray1<f64>>() {
+    if let Some(array) = obj.cast::<PyArray1<f64>>().ok().filter(|a| a.is_aligned()) {
         if array.len() != n {
             return Err(shape_error(
                 obj.py(),
@@ -262,13 +265,13 @@ pub fn read_vector_into(
 
 /// Reads an (N, `n`) float64 batch named `name` (one state per row; N ≥ 0) from any array-like.
 ///
-/// Fast path (no copy): a C-contiguous float64 ndarray of shape (N, n).
+/// Fast path (no copy): a C-contiguous, aligned float64 ndarray of shape (N, n).
 ///
 /// # Errors
 /// `ShapeError` if the array is not 2-D with n columns; `TypeMismatchError` for non-numeric data.
 pub fn read_batch<'py>(name: &str, obj: &Bound<'py, PyAny>, n: usize) -> PyResult<Batch<'py>> {
     let expected = format!("(N, {n})");
-    if let Ok(array) = obj.cast::<PyArray2<f64>>() {
+    if let Some(array) = obj.cast::<PyArray2<f64>>().ok().filter(|a| a.is_aligned()) {
         if array.shape()[1] != n {
             return Err(shape_error(obj.py(), name, &expected, array.shape()));
         }
@@ -332,9 +335,10 @@ pub fn vector_out<'py>(py: Python<'py>, values: &[f64]) -> Bound<'py, PyArray1<f
     PyArray1::from_slice(py, values)
 }
 
-/// A matrix held row-major, ready to become a C-order numpy array: written by the core (or
-/// copied from a nalgebra matrix) under a binding's scratch lock, turned into Python objects
-/// after the lock is released (inline up to [`INLINE_MATRIX`] entries).
+/// A matrix held row-major, ready to become a C-order numpy array (inline up to
+/// [`INLINE_MATRIX`] entries): written by the core or copied from a nalgebra matrix, so that a
+/// binding can release its lock before it builds the array (`Robot` does; `Biped` builds its
+/// outputs under its state lock, see biped.rs).
 #[derive(Default)]
 pub struct RowMajor {
     rows: usize,

@@ -140,23 +140,23 @@ def rate_convergence(base: SimulationResult, finer: SimulationResult) -> dict[st
 
     ``same_outcome``: the same outcome after the same number of steps. ``converged``: that,
     and for a completed run also impact times, step-end errors, peak torque and estimate within
-    ``CONVERGENCE_TOLERANCE`` (a failed run reports only its outcome and steps; what a diverging
-    run's torque reached before it failed is not a result). ``max_change`` is the largest
-    absolute change and ``max_change_metric`` its metric."""
+    ``CONVERGENCE_TOLERANCE``. ``largest_change`` is the largest of those absolute changes and
+    ``largest_change_metric`` its metric, for a completed run with the same outcome only (None
+    otherwise: a failed run reports only its outcome and steps, and what a diverging run's
+    torque reached before it failed is not a result)."""
     report = convergence_report(base, finer)
-    changes = {k: v for k, v in report["max_change"].items() if v is not None}
-    metric, worst = max(changes.items(), key=lambda kv: kv[1], default=(None, 0.0))
+    metric, worst = max(report["max_change"].items(), key=lambda kv: kv[1])
     worst = float(worst)  # impact times are numpy floats
     same = bool(report["same_outcome"])
-    completed = base.outcome.kind == "completed"
+    compared = same and base.outcome.kind == "completed"
     return {
         "refined_integrator": report["refined_integrator"],
         "same_outcome": same,
-        "converged": same and (not completed or worst <= CONVERGENCE_TOLERANCE),
+        "converged": same and (not compared or worst <= CONVERGENCE_TOLERANCE),
         "refined_outcome": finer.outcome.kind,
         "refined_steps_completed": int(finer.metrics["steps_completed"]),
-        "max_change": _finite(worst),
-        "max_change_metric": metric,
+        "largest_change": _finite(worst) if compared else None,
+        "largest_change_metric": metric if compared else None,
     }
 
 
@@ -168,9 +168,9 @@ def _convergence_cell(rec: dict[str, Any]) -> str:
         return "same outcome"
     if c["converged"]:
         return "converged"
-    change = c["max_change"]
-    moved = "diverges" if change is None else f"moves {change:.1g}"
-    return f"**{c['max_change_metric']} {moved}**"
+    change = c["largest_change"]
+    moved = "not comparable" if change is None else f"moves {change:.1g}"
+    return f"**{c['largest_change_metric']} {moved}**"
 
 
 def _fmt(v: Any) -> str:
@@ -204,7 +204,7 @@ def rates_markdown(doc: dict[str, Any]) -> str:
     ]
     rows = _runs(doc)
     checked = all("convergence" in rec for *_, rec in rows)
-    headers = [c for c, _ in cols] + (["at a tenth of the tolerance"] if checked else [])
+    headers = [c for c, _ in cols] + (["refined run"] if checked else [])
     lines = [
         "| controller | rate (Hz) | " + " | ".join(headers) + " |",
         "|---|---|" + "---|" * len(headers),
@@ -341,6 +341,16 @@ def run_rates(out: str | os.PathLike[str], config: RatesConfig | None = None) ->
     return doc
 
 
+def _refined_column_text(doc: dict[str, Any]) -> str:
+    """The sentence on the table's last column, when the study has its convergence re-runs."""
+    if not all("convergence" in rec for *_, rec in _runs(doc)):
+        return ""
+    return (
+        ' The last column: the run repeated at a tenth of the tolerance ("converged"; "same\n'
+        'outcome": a failed run fails the same way after as many steps; otherwise what changes).'
+    )
+
+
 def rates_section(doc: dict[str, Any]) -> str:
     """The docs/results.md section of a rate study (``run_rates``'s document)."""
     steps = doc["steps"]
@@ -358,9 +368,7 @@ estimate (κ = 1) and with the lighter prediction model κ β̂_π, and the base
 explicit hold, against each case in continuous time ("continuous"). Columns: the largest
 step-end ‖e‖∞ over steps 4–{steps}, peak and RMS torque after step 1, the chattering index (total
 variation of u per second on the 1 ms rows, summed over joints), ‖β̂_π − β‖ at the end; "–"
-where the run failed. The last column: the run repeated at a tenth of the tolerance
-("converged"; "same outcome": a failed run fails the same way after as many steps; otherwise
-what changes).
+where the run failed.{_refined_column_text(doc)}
 
 {rates_markdown(doc)}
 {convergence_markdown(doc)}

@@ -63,6 +63,9 @@ pub struct RegressorPlan {
     nbodies: usize,
     nparams: usize,
     bodies: Vec<BodyTerms>,
+    /// The tree the plan was built for (each body's parent): the pairs and `ancestors` follow
+    /// it, so a model with another tree is rejected, not evaluated with the wrong pairs.
+    parents: Vec<Option<usize>>,
     /// The bodies whose joint is a strict ancestor of a planned body: the only world
     /// subspaces s_j the pairs read (j = i uses the joint's own axis), in body order.
     ancestors: Vec<usize>,
@@ -86,6 +89,7 @@ impl RegressorPlan {
             nbodies,
             nparams: p,
             bodies: Vec::new(),
+            parents: model.parents.clone(),
             ancestors: Vec::new(),
             row_entries: Vec::new(),
             force_terms: Vec::new(),
@@ -256,6 +260,13 @@ fn regressor_in<L: Layout>(
     let (n, p) = (model.ndof(), plan.nparams);
     validate::workspace(ws.nbodies, n)?;
     validate::output_len("plan bodies", plan.nbodies, n)?;
+    if plan.parents != model.parents {
+        return Err(DynamicsError::DimensionMismatch {
+            what: "regressor plan",
+            expected: "the tree it was built for".to_owned(),
+            got: "a model with other parents".to_owned(),
+        });
+    }
     validate::vectors(n, &[("q", q), ("qd", qd), ("qd_r", qd_r), ("qdd_r", qdd_r)])?;
     validate::output_len("f0", f0.len(), n)?;
     // forward pass: actual and reference velocities, reference accelerations; the world

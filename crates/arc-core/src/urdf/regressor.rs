@@ -1,5 +1,6 @@
 //! The Slotine–Li regressor of a [`ParameterSelection`]: Y = Y_π P and f0 = Y_π π₀
-//! (docs/model.md §1.4), evaluated by [`projected_regressor_into`] over the non-zero entries of
+//! (docs/model.md §1.4), evaluated by [`projected_regressor_into`] (Y column-major) or
+//! [`projected_regressor_rows_into`] (row-major, also the batch's layout) over the non-zero entries of
 //! P and π₀ (listed once, when the regressor is built) without forming Y_π: one motion transform
 //! and one structured row per body–ancestor pair, whatever p is. It equals
 //! [`crate::algorithms::full_regressor_into`] followed by P, and
