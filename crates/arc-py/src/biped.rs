@@ -12,7 +12,7 @@ use std::sync::{Mutex, MutexGuard, PoisonError};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-use crate::conv::{self, Batch, Vector};
+use crate::conv::{self, Batch, Values};
 use crate::errors::{ErrorKind, OrRaise, dynamics_kind, new_err};
 
 /// Number of inertial parameters of the full regressor (10 per body, 9 bodies).
@@ -75,8 +75,9 @@ impl PyBiped {
         self.state(py).inner.clone()
     }
 
-    fn read<'py>(py: Python<'py>, name: &str, obj: &Bound<'py, PyAny>) -> PyResult<Vector<'py>> {
-        let v = conv::read_vector(name, obj, NDOF)?;
+    fn read(py: Python<'_>, name: &str, obj: &Bound<'_, PyAny>) -> PyResult<Values> {
+        let mut v = Values::new();
+        conv::read_vector_into(name, obj, NDOF, &mut v)?;
         conv::ensure_finite(py, name, &v)?;
         Ok(v)
     }

@@ -20,8 +20,6 @@
 //! (docs/urdf.md, "The bindings' per-call cost"). Misaligned float64 arrays (a numpy view at an
 //! odd byte offset) are converted, never read in place.
 
-use std::ops::Deref;
-
 use nalgebra::constraint::{SameNumberOfColumns, SameNumberOfRows, ShapeConstraint};
 use nalgebra::{DMatrixViewMut, Dyn};
 use numpy::ndarray::{Array2, Array3, ArrayView2};
@@ -49,8 +47,9 @@ pub type Values = SmallVec<[f64; INLINE_VECTOR]>;
 ///
 /// The entries are always copied, into an inline buffer: for the short vectors of single calls
 /// this costs less than registering a numpy borrow or allocating a `Vec` (measured with
-/// `bench/urdf_callgrind.py`). Batches are borrowed instead. Dereferences to the entries; a hot
-/// call reads into its own buffers with [`read_vector_into`] instead, so that no buffer moves.
+/// `bench/urdf_callgrind.py`). Batches are borrowed instead. The dynamics calls read with
+/// [`read_vector_into`] instead, into their own buffers (no moved buffer, no second type check
+/// for [`Vector::source`]); this form serves the callers that want the caller's array back.
 pub struct Vector<'py> {
     values: Values,
     source: Option<Bound<'py, PyArray1<f64>>>,
@@ -68,14 +67,6 @@ impl<'py> Vector<'py> {
     #[must_use]
     pub fn source(&self) -> Option<&Bound<'py, PyArray1<f64>>> {
         self.source.as_ref()
-    }
-}
-
-impl Deref for Vector<'_> {
-    type Target = [f64];
-
-    fn deref(&self) -> &[f64] {
-        &self.values
     }
 }
 

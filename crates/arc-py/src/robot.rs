@@ -15,7 +15,7 @@ use pyo3::prelude::*;
 use pyo3::sync::MutexExt;
 use std::sync::{Mutex, MutexGuard, PoisonError};
 
-use crate::conv::{self, Batch, RowMajor, Values, Vector};
+use crate::conv::{self, Batch, RowMajor, Values};
 use crate::errors::{ErrorKind, OrRaise, new_err};
 
 /// A matrix and a vector returned together: (R, p) of a frame or (Y, f0) of the regressor.
@@ -134,13 +134,9 @@ impl PyRobot {
         })
     }
 
-    fn read<'py>(
-        &self,
-        py: Python<'py>,
-        name: &str,
-        obj: &Bound<'py, PyAny>,
-    ) -> PyResult<Vector<'py>> {
-        let v = conv::read_vector(name, obj, self.robot.ndof())?;
+    fn read(&self, py: Python<'_>, name: &str, obj: &Bound<'_, PyAny>) -> PyResult<Values> {
+        let mut v = Values::new();
+        conv::read_vector_into(name, obj, self.robot.ndof(), &mut v)?;
         conv::ensure_finite(py, name, &v)?;
         Ok(v)
     }
