@@ -190,6 +190,11 @@ def _runs(doc: dict[str, Any]) -> list[tuple[str, str, dict[str, Any]]]:
     return rows
 
 
+def _has_convergence(runs: list[tuple[str, str, dict[str, Any]]]) -> bool:
+    """Whether every run (of :func:`_runs`) carries its convergence re-run."""
+    return bool(runs) and all("convergence" in rec for *_, rec in runs)
+
+
 def rates_markdown(doc: dict[str, Any]) -> str:
     """The study's table: one row per run, continuous time first; with the convergence re-runs,
     a last column says how each run changes at a tenth of the tolerance."""
@@ -203,7 +208,7 @@ def rates_markdown(doc: dict[str, Any]) -> str:
         ("‖β̂_π−β‖ end (kg)", "beta_error"),
     ]
     rows = _runs(doc)
-    checked = all("convergence" in rec for *_, rec in rows)
+    checked = _has_convergence(rows)
     headers = [c for c, _ in cols] + (["refined run"] if checked else [])
     lines = [
         "| controller | rate (Hz) | " + " | ".join(headers) + " |",
@@ -218,12 +223,13 @@ def rates_markdown(doc: dict[str, Any]) -> str:
 def convergence_markdown(doc: dict[str, Any]) -> str:
     """What the convergence re-runs found: the integrators, how many completed runs converged,
     the runs whose outcome changes and the completed runs whose metrics move."""
+    runs = _runs(doc)
+    if not _has_convergence(runs):
+        return "No convergence re-runs (`experiment.convergence_check = false`).\n"
     rows = [
         (f"{label} in continuous time" if rate == "continuous" else f"{label} at {rate} Hz", rec)
-        for label, rate, rec in _runs(doc)
+        for label, rate, rec in runs
     ]
-    if not rows or not all("convergence" in rec for *_, rec in rows):
-        return "No convergence re-runs (`experiment.convergence_check = false`).\n"
     first = rows[0][1]
     completed = [(run, rec) for run, rec in rows if rec["outcome"] == "completed"]
     changed = [
@@ -343,7 +349,7 @@ def run_rates(out: str | os.PathLike[str], config: RatesConfig | None = None) ->
 
 def _refined_column_text(doc: dict[str, Any]) -> str:
     """The sentence on the table's last column, when the study has its convergence re-runs."""
-    if not all("convergence" in rec for *_, rec in _runs(doc)):
+    if not _has_convergence(_runs(doc)):
         return ""
     return (
         ' The last column: the run repeated at a tenth of the tolerance ("converged"; "same\n'
