@@ -216,21 +216,19 @@ fn a_plan_for_a_tree_of_the_same_size_with_other_parents_is_rejected() {
     let star = build([None, Some(0), Some(0)]);
     let grouping = mixed_grouping(&chain, &mut rng(9));
     let plan = RegressorPlan::new(&chain, &grouping);
-    let mut ws = Workspace::new(&star);
     let zeros = vec![0.0; 3];
-    let mut y = DMatrix::zeros(3, grouping.nparams());
-    let mut f0 = DVector::zeros(3);
-    let result = projected_regressor_into(
-        &star, &mut ws, &plan, &zeros, &zeros, &zeros, &zeros, &mut y, &mut f0,
-    );
+    let (mut y, mut f0) = (DMatrix::zeros(3, grouping.nparams()), DVector::zeros(3));
+    let mut evaluate = |model: &Model| {
+        let mut ws = Workspace::new(model);
+        projected_regressor_into(
+            model, &mut ws, &plan, &zeros, &zeros, &zeros, &zeros, &mut y, &mut f0,
+        )
+    };
     assert!(
-        result.is_err(),
+        evaluate(&star).is_err(),
         "a plan built for a chain must not evaluate a star of as many bodies"
     );
-    let mut ws = Workspace::new(&chain);
-    let same = projected_regressor_into(
-        &chain, &mut ws, &plan, &zeros, &zeros, &zeros, &zeros, &mut y, &mut f0,
-    );
+    let same = evaluate(&chain);
     assert!(same.is_ok(), "{same:?}");
 }
 
